@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <limits>
 #include <cassert>
 #include <cmath>
 #include <fmt/format.h>
@@ -23,13 +25,63 @@ namespace ef::server {
 
 namespace {
 
-using Endpoint = websocketpp::server<websocketpp::config::asio>;
+// How much of a body over kMaxBodyBytes is read (and thrown away) before the 400 goes out: reading it
+// lets an ordinary client see the answer instead of a reset connection; beyond it the request ends early.
+constexpr std::size_t kMaxDrainBytes = 8 * 1024 * 1024;
+
+// websocketpp's request parser with a bounded body: a body declared over kMaxBodyBytes is counted and
+// discarded as it arrives, never stored, so that the API can answer it with cli.md's 400 and a reason
+// (websocketpp's own limit answers 413 before any handler runs, and a larger one would buffer the body).
+class BoundedRequest : public websocketpp::http::parser::request {
+ public:
+  using request::request;
+
+  std::size_t consume(const char* buf, std::size_t len) {
+    const std::size_t used = request::consume(buf, len);
+    read_ += used;
+    if (!oversized_) {
+      const std::string& declared = get_header("Content-Length");
+      // A declared length that does not parse, or overflows, counts as too large to read at all.
+      if (!declared.empty()) {
+        const auto [end, ec] = std::from_chars(declared.data(), declared.data() + declared.size(), declared_);
+        if (ec != std::errc() || end != declared.data() + declared.size()) declared_ = std::numeric_limits<std::size_t>::max();
+        oversized_ = declared_ > kMaxBodyBytes;
+      }
+    }
+    // In the body (headers done, not ready) of a request too large to drain: end it now, by handing the
+    // parser the one byte it is told is left, rather than wait for bytes that are never read.
+    if (oversized_ && !ready() && m_body_bytes_needed > 0 && (declared_ > kMaxDrainBytes || read_ >= kMaxDrainBytes)) {
+      static constexpr char kEnd = 0;
+      m_body_bytes_needed = 1;
+      request::consume(&kEnd, 1);
+    }
+    if (oversized_) m_body.clear();
+    return used;
+  }
+
+  // True when the request declared a body over kMaxBodyBytes (what was read of it is gone).
+  bool oversized() const { return oversized_; }
+
+ private:
+  bool oversized_ = false;
+  std::size_t declared_ = 0;  // Content-Length, once parsed
+  std::size_t read_ = 0;      // bytes of this request consumed so far
+};
+
+// websocketpp's asio configuration with BoundedRequest as the request type.
+struct ServerConfig : websocketpp::config::asio {
+  using type = ServerConfig;
+  using request_type = BoundedRequest;
+  struct transport_config : websocketpp::config::asio::transport_config {
+    using request_type = BoundedRequest;
+  };
+  using transport_type = websocketpp::transport::asio::endpoint<transport_config>;
+};
+
+using Endpoint = websocketpp::server<ServerConfig>;
 using Handle = websocketpp::connection_hdl;
 using json = nlohmann::json;
 
-// The largest HTTP body websocketpp reads at all (answered 413 beyond); bodies between kMaxBodyBytes
-// and this get the API's 400 with a reason, as cli.md asks.
-constexpr std::size_t kMaxReadBodyBytes = 1024 * 1024;
 constexpr std::size_t kMaxWebSocketMessageBytes = 64 * 1024;
 // The page's own subprotocol; a browser client that names none is treated the same.
 constexpr std::string_view kPageSubprotocol = "eventfleet.v1";
@@ -112,7 +164,7 @@ struct WebServer::Impl {
     const auto& request = con->get_request();
     if (path.rfind("/api/", 0) == 0) {
       HttpRequest api{request.get_method(), path, request.get_body(), remote_address(con)};
-      if (api.body.size() > kMaxBodyBytes) {
+      if (request.oversized() || api.body.size() > kMaxBodyBytes) {
         reply(con, 400, "application/json", json{{"error", fmt::format("request body over {} bytes", kMaxBodyBytes)}}.dump());
         return;
       }
@@ -345,7 +397,7 @@ WebServer::WebServer(Station& station, ServerOptions options) : impl_(std::make_
   ep.set_error_channels(websocketpp::log::elevel::fatal);
   ep.init_asio();
   ep.set_reuse_addr(true);
-  ep.set_max_http_body_size(kMaxReadBodyBytes);
+  ep.set_max_http_body_size(std::numeric_limits<std::size_t>::max());  // BoundedRequest keeps the limit
   ep.set_max_message_size(kMaxWebSocketMessageBytes);
   Impl* impl = impl_.get();
   ep.set_http_handler([impl](Handle h) { impl->on_http(h); });

@@ -194,10 +194,42 @@ TEST(Api, MalformedBarrageChangesNothing) {
     refused += reply.status == 400;
   }
   EXPECT_EQ(refused, static_cast<int>(bodies.size()));
-  // Bodies over 64 KiB: refused whole (400 up to what the server reads at all, then 413).
-  EXPECT_EQ(request(port, "POST", "/api/events", "{\"position\": [1, 1], \"uavs\": 1, \"pad\": \"" + std::string(70000, 'x') + "\"}").status, 400);
-  const int huge = request(port, "POST", "/api/events", std::string(3 * 1024 * 1024, ' ')).status;
-  EXPECT_TRUE(huge == 400 || huge == 413) << huge;
+  // Bodies over 64 KiB, whatever their size: 400 with a reason (cli.md), never websocketpp's 413.
+  for (const std::size_t size : {std::size_t{64 * 1024 + 1}, std::size_t{70000}, std::size_t{3 * 1024 * 1024}}) {
+    std::string body = "{\"position\": [1, 1], \"uavs\": 1, \"pad\": \"";
+    body += std::string(size - body.size() - 2, 'x') + "\"}";
+    ASSERT_EQ(body.size(), size);
+    const Reply reply = request(port, "POST", "/api/events", body);
+    EXPECT_EQ(reply.status, 400) << size << " bytes: " << reply.body;
+    EXPECT_NE(reply.body.find("request body over 65536 bytes"), std::string::npos) << size << " bytes: " << reply.body;
+  }
+  // Exactly 64 KiB is read whole (and refused for its content, not its size).
+  {
+    std::string body = "{\"position\": [1, 1], \"uavs\": 1, \"pad\": \"";
+    body += std::string(64 * 1024 - body.size() - 2, 'x') + "\"}";
+    const Reply reply = request(port, "POST", "/api/events", body);
+    EXPECT_EQ(reply.status, 400);
+    EXPECT_EQ(reply.body.find("request body over"), std::string::npos) << reply.body;
+  }
+  // A declared length far beyond what is sent is answered at once, not after a timeout.
+  {
+    const int fd = connect_to(port);
+    ASSERT_GE(fd, 0);
+    send_all(fd, "POST /api/events HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999999\r\n\r\n{}");
+    const auto start = std::chrono::steady_clock::now();
+    const Reply answer = read_reply(fd);
+    ::close(fd);
+    EXPECT_EQ(answer.status, 400) << answer.head;
+    EXPECT_TRUE(answer.doc().contains("error")) << answer.body;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3));
+  }
+  // A body beyond what the server drains (8 MiB) ends early: the sender may see its connection reset,
+  // but an answer, if one arrives, is the 400, and the server keeps serving.
+  {
+    const Reply reply = request(port, "POST", "/api/events", std::string(12 * 1024 * 1024, ' '));
+    EXPECT_TRUE(reply.status == 400 || reply.status == 0) << reply.head;
+    EXPECT_EQ(request(port, "GET", "/api/state").status, 200);
+  }
   // Wrong methods and paths, raw garbage on the socket.
   EXPECT_EQ(request(port, "GET", "/api/events").status, 405);
   EXPECT_EQ(request(port, "DELETE", "/api/state").status, 405);
