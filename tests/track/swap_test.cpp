@@ -17,11 +17,11 @@ namespace {
 constexpr double kRadius = 2.0;
 constexpr double kAltitude = 1.0;
 
-Scenario swap_scenario(int n) {
+Scenario swap_scenario(int n, double turn) {
   Scenario scenario;
   scenario.source = "antipodal swap";
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / n;
+    const double a = 2.0 * std::numbers::pi * i / n + turn;
     const Vec3 start(kRadius * std::cos(a), kRadius * std::sin(a), kAltitude);
     PathSpec path;
     path.vehicle = std::string("uav") += std::to_string(i);
@@ -37,9 +37,10 @@ struct Swap {
   bool all_completed = false;
 };
 
-Swap fly(int n, double limit_factor, bool avoidance = true) {
+// `turn`: the start circle's rotation (rad).
+Swap fly(int n, double limit_factor, bool avoidance = true, double turn = 0.0) {
   Swap swap;
-  const Scenario scenario = swap_scenario(n);
+  const Scenario scenario = swap_scenario(n, turn);
   swap.straight_line_time = 2.0 * kRadius / scenario.vehicle.max_speed;
   sim::TrackOptions options;
   options.avoidance = avoidance;
@@ -47,7 +48,7 @@ Swap fly(int n, double limit_factor, bool avoidance = true) {
   swap.result = sim::simulate_track(scenario, options);
   swap.all_completed = true;
   for (const auto& v : swap.result.vehicles) swap.all_completed = swap.all_completed && v.completed;
-  std::printf("[ swap n=%d ] min separation %.3f m, %d samples below, %s at %.2f s (3x straight line %.1f s)\n", n,
+  std::printf("[ swap n=%d turn %.2f ] min separation %.3f m, %d samples below, %s at %.2f s (3x straight line %.1f s)\n", n, turn,
               swap.result.min_separation, swap.result.separation_violations,
               swap.all_completed ? "all at their goals" : "NOT all at their goals", swap.result.duration,
               3.0 * swap.straight_line_time);
@@ -70,16 +71,14 @@ TEST_P(SwapWithinThreeTimes, KeepsSeparationAndArrives) {
   EXPECT_TRUE(swap.all_completed);
 }
 
-INSTANTIATE_TEST_SUITE_P(Fleet, SwapWithinThreeTimes, ::testing::Values(2, 4));
-// Not met yet (docs/avoidance.md, "Open"): 8 and 16 keep the separation and all arrive, but take about
-// 4x and 6x the straight-line time. The test below holds them to what they do achieve.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Crowd, SwapWithinThreeTimes, ::testing::Values(8, 16));
+INSTANTIATE_TEST_SUITE_P(Fleet, SwapWithinThreeTimes, ::testing::Values(2, 4, 8, 16));
 
 class CrowdSwap : public ::testing::TestWithParam<int> {};
 
-TEST_P(CrowdSwap, KeepsSeparationAndEveryoneArrivesWithinTenTimes) {
-  const Swap swap = fly(GetParam(), 10.0);
-  RecordProperty("min_separation", std::to_string(swap.result.min_separation));
+// The same crowds with the start circle turned by a fraction of the spacing: the 3x bound must not
+// depend on the exact symmetric start.
+TEST_P(CrowdSwap, TurnedStartKeepsSeparationAndArrivesWithinThreeTimes) {
+  const Swap swap = fly(GetParam(), 3.0, true, 0.2);
   EXPECT_GE(swap.result.min_separation, 0.5);
   EXPECT_EQ(swap.result.separation_violations, 0);
   EXPECT_TRUE(swap.all_completed);

@@ -198,6 +198,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   modified_ = 0;
   constrained_ = 0;
   offset_.assign(n, Vec3::Zero());
+  speed_scale_.assign(n, 1.0);
   if (n < 2) return;
   const AvoidanceConfig& c = config_;
   const double safety = safety_distance();
@@ -206,7 +207,6 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   positions_.resize(n);
   nominal_.resize(n);
   references_.assign(setpoints.begin(), setpoints.end());  // layer 1 reads them while they change
-  speed_scale_.assign(n, 1.0);
   double fastest = 0.0, farthest_reference = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     positions_[i] = states[i].position;
@@ -244,18 +244,44 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   // at no more than 2 pass_speed within pass_range, braking to it over pass_brake_range: the shift, a
   // function of their distance, then changes no faster than the vehicles can follow. Both vehicles of a
   // pair scale their speed by the same factor.
+  // Crowd handover: the pass is a manoeuvre between two vehicles. A vehicle with a second conflict in
+  // range has no minimum-deviation pass to make (the summed shifts cannot clear everyone), so its pairs
+  // fade out of layer 1 (no shift, no braking) as the second-strongest conflict comes in, and the
+  // barrier with its right-hand rule resolves the crowd. authority_[i] = 1 - (presence of i's
+  // second-strongest conflict), presence = 1 within pass_range, 0 beyond the braking range; a pair acts
+  // with the smaller authority of its two vehicles, so both still treat it alike.
   pass_.resize(neighbours_.size());
+  authority_.assign(n, 1.0);
   if (passing) {
     for (std::size_t i = 0; i < n; ++i) {
+      double strongest = 0.0, second = 0.0;
       for (std::size_t k = neighbour_begin_[i]; k < neighbour_begin_[i + 1]; ++k) {
         const std::size_t j = neighbours_[k];
         const PassConflict& pc = pass_[k] = pass_conflict(c, i, j, references_[i].position, references_[i].velocity,
                                                           references_[j].position, references_[j].velocity);
         if (!pc.active) continue;
+        const double presence = 1.0 - smoothstep((pc.distance - c.pass_range) / c.pass_brake_range);
+        if (presence > strongest) {
+          second = strongest;
+          strongest = presence;
+        } else {
+          second = std::max(second, presence);
+        }
+      }
+      authority_[i] = 1.0 - second;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = neighbour_begin_[i]; k < neighbour_begin_[i + 1]; ++k) {
+        const PassConflict& pc = pass_[k];
+        if (!pc.active) continue;
+        const std::size_t j = neighbours_[k];
+        const double authority = std::min(authority_[i], authority_[j]);
+        if (authority <= 0.0) continue;
         const double rate = std::abs(pc.away.dot(references_[i].velocity - references_[j].velocity));
         const double x = (pc.distance - c.pass_range) / c.pass_brake_range;
         const double limit = 2.0 * (c.pass_speed + (c.max_speed - c.pass_speed) * smoothstep(x));
-        if (rate > limit) speed_scale_[i] = std::min(speed_scale_[i], limit / rate);
+        if (rate > limit)
+          speed_scale_[i] = std::min(speed_scale_[i], 1.0 - authority * (1.0 - limit / rate));
       }
     }
   }
@@ -275,15 +301,19 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
         const std::size_t j = neighbours_[k];
         const PassConflict& pc = pass_[k];  // layer 1a's, for the same references
         if (!pc.active || pc.distance >= c.pass_range) continue;
+        // The authority counts as constant here: in a two-vehicle pass it is 1.
+        const double authority = std::min(authority_[i], authority_[j]);
+        if (authority <= 0.0) continue;
         const double span = c.pass_range - c.pass_full_range;
         const double x = (pc.distance - c.pass_full_range) / span;
         const double weight = 1.0 - smoothstep(x);
         // d|q_i - q_j|/dt with the slowed velocities (j's set-point is still its own: use its scale).
         const Vec3 uj = references_[j].velocity * speed_scale_[j];
         const double opening = pc.away.dot(reference_velocity - uj);
-        offset += weight * pc.shift * pc.direction;
-        offset_rate += -smoothstep_slope(x) / span * opening * pc.shift * pc.direction;
-        offset_acceleration += -smoothstep_curvature(x) / (span * span) * opening * opening * pc.shift * pc.direction;
+        const Vec3 shift = authority * pc.shift * pc.direction;
+        offset += weight * shift;
+        offset_rate += -smoothstep_slope(x) / span * opening * shift;
+        offset_acceleration += -smoothstep_curvature(x) / (span * span) * opening * opening * shift;
       }
       const double length = offset.norm();
       if (length > c.max_pass_offset) {
@@ -301,6 +331,10 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     // Layer 2: the barrier.
     std::size_t count = 0;
     double blocking = 0.0;
+    const double right_hand_angle =
+        c.right_hand_angle <= 0.0 ? 0.0
+        : passing ? c.pass_right_hand_angle + (c.right_hand_angle - c.pass_right_hand_angle) * (1.0 - authority_[i])
+                : c.right_hand_angle;
     const double desired_speed = desired.norm();
     // Beyond this distance 0.5 gamma h > 2 |desired| (below): the pair cannot bind.
     const double binding = safety + 4.0 * desired_speed / gamma + 1e-6;
@@ -330,7 +364,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead).
       const double speed = wanted.norm();
       const double closing = -away.dot(wanted);
-      if (c.right_hand_angle > 0.0 && closing > 0.0 && speed > 1e-9 && distance < c.right_hand_range &&
+      if (right_hand_angle > 0.0 && closing > 0.0 && speed > 1e-9 && distance < c.right_hand_range &&
           c.right_hand_range > safety) {
         const double proximity = std::clamp((c.right_hand_range - distance) / (c.right_hand_range - safety), 0.0, 1.0);
         blocking = std::max(blocking, proximity * closing / speed);
@@ -338,7 +372,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     }
     if (blocking > 0.0) {
       // Turn the wanted velocity to the right (clockwise seen from above, z up).
-      const double angle = -c.right_hand_angle * blocking;
+      const double angle = -right_hand_angle * blocking;
       const double cs = std::cos(angle), sn = std::sin(angle);
       desired = Vec3(cs * desired.x() - sn * desired.y(), sn * desired.x() + cs * desired.y(), desired.z());
     }

@@ -55,8 +55,14 @@ struct AvoidanceConfig {
 
   // Right-hand rule on the barrier's wanted velocity: a vehicle closing in on a neighbour nearer than
   // right_hand_range turns its wanted velocity to the right, by right_hand_angle when the neighbour is
-  // straight ahead at the safety distance. 0 turns it off (layer 1 usually makes it unnecessary).
-  double right_hand_angle = 0.4;  // rad
+  // straight ahead at the safety distance. 0 turns it off (both angles). Layer 1 resolves two-vehicle encounters
+  // before the barrier binds; in a crowd (layer 1 hands over) this turn is what makes the vehicles
+  // circulate round the jam, as at a roundabout, instead of pressing into it: 1.4 rad (80 degrees) took
+  // the 16-UAV antipodal swap from 15.8 s (0.4 rad) to 10.9 s (docs/avoidance.md).
+  double right_hand_angle = 1.4;  // rad
+  // The angle while layer 1 holds the pass (a two-vehicle encounter, authority 1): a mild turn, so that
+  // the pass stays the minimum-deviation one. Blended towards right_hand_angle as layer 1 hands over.
+  double pass_right_hand_angle = 0.4;  // rad
   double right_hand_range = 1.0;  // m
 };
 
@@ -100,6 +106,8 @@ class SafetyFilter {
   double safety_distance() const { return config_.separation + config_.margin; }
   // The reference shift of vehicle i in the last call (zero outside a passing manoeuvre).
   const Vec3& pass_offset(std::size_t i) const { return offset_[i]; }
+  // Layer 1's speed factor of vehicle i in the last call (1: not slowed for a pass).
+  double pass_speed_scale(std::size_t i) const { return speed_scale_[i]; }
 
  private:
   AvoidanceConfig config_;
@@ -108,6 +116,7 @@ class SafetyFilter {
   std::vector<Vec3> nominal_;
   std::vector<Setpoint> references_;
   std::vector<double> speed_scale_;
+  std::vector<double> authority_;  // layer 1's share of each vehicle's passes (crowd handover)
   std::vector<Vec3> offset_;
   std::vector<std::size_t> neighbours_;      // all lists, flat
   std::vector<std::size_t> neighbour_begin_;  // list of i: [begin[i], begin[i + 1])
