@@ -32,7 +32,7 @@ TEST(Projection, MatchesAConvergedHildrethSolveOnRandomFeasibleProblems) {
   ef::Rng rng(11);
   int checked = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const std::size_t m = 1 + rng.below(6);
+    const std::size_t m = 1 + rng.below(16);  // up to the filter's 16 constraints
     std::vector<ef::Vec3> normals;
     std::vector<double> bounds;
     // Feasible by construction: every half-space contains a random point `inside`.

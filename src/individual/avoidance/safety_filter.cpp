@@ -6,7 +6,7 @@
 #include <cassert>
 #include <cmath>
 
-#include <Eigen/LU>
+#include <limits>
 
 namespace ef {
 
@@ -21,82 +21,98 @@ struct HalfSpace {
   double bound;  // normal . v >= bound
 };
 
-bool feasible(const Vec3& v, std::span<const HalfSpace> constraints) {
-  for (const auto& h : constraints)
-    if (h.normal.dot(v) < h.bound - 1e-12) return false;
+// min |v - v_nom|^2 subject to normal_k . v >= bound_k, exactly, by the incremental (Seidel) method that
+// RVO2's linear programs use (van den Berg, Guy, Lin, Manocha, "Reciprocal n-body collision avoidance",
+// ISRR 2009; R. Seidel, Discrete Comput. Geom. 6, 1991): the constraints are added one at a time; if the
+// optimum so far violates the new one, the new optimum lies on its plane and is the optimum of the same
+// problem restricted to that plane with the earlier constraints (a 2-D problem, solved the same way down
+// to a 1-D one on a line, an interval clamp). The objective is strictly convex, so the optimum is unique
+// and this recursion is exact. Expected O(m) for m constraints, O(m^3) at worst. Returns false when the
+// constraints cannot all hold (then no v meets them).
+constexpr double kSatisfied = 1e-10;  // m/s: a constraint met to this counts as met
+
+// On the line x = point + t direction (|direction| = 1): the x nearest `target` that meets constraints[l]
+// for l < count.
+bool solve_line(const Vec3& point, const Vec3& direction, const Vec3& target, std::span<const HalfSpace> constraints,
+                std::size_t count, Vec3& out) {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  for (std::size_t l = 0; l < count; ++l) {
+    const double along = constraints[l].normal.dot(direction);
+    const double needed = constraints[l].bound - constraints[l].normal.dot(point);  // along t >= needed
+    if (std::abs(along) < 1e-12) {
+      if (needed > kSatisfied) return false;  // parallel to the line and violated everywhere on it
+      continue;
+    }
+    if (along > 0.0)
+      lo = std::max(lo, needed / along);
+    else
+      hi = std::min(hi, needed / along);
+  }
+  if (lo > hi + kSatisfied) return false;
+  const double t = std::clamp(direction.dot(target - point), lo, std::max(lo, hi));
+  out = point + t * direction;
   return true;
 }
 
-// min |v - v_nom|^2 subject to normal_k . v >= bound_k, exactly, by its active set when at most three
-// constraints are active: v = v_nom + sum_k lambda_k normal_k with normal_k . v = bound_k on the active set
-// (a 1 x 1, 2 x 2 or 3 x 3 Gram system). A candidate with every lambda >= 0 that meets every constraint
-// satisfies the KKT conditions of this convex problem and is therefore its minimiser. The optimum's active
-// set holds at least one constraint that v_nom violates (otherwise v_nom itself would be optimal), which
-// prunes the enumeration. Returns false when no candidate qualifies (degenerate or infeasible problems).
-bool project_active_set(const Vec3& nominal, std::span<const HalfSpace> constraints, Vec3& out) {
-  const std::size_t m = constraints.size();
-  std::array<double, kMaxConstraints> residual{};  // bound - normal . v_nom: > 0 where violated
-  bool any = false;
-  for (std::size_t k = 0; k < m; ++k) {
-    residual[k] = constraints[k].bound - constraints[k].normal.dot(nominal);
-    any = any || residual[k] > 1e-12;
+// On the plane constraints[k].normal . x = constraints[k].bound: the x nearest `target` that meets
+// constraints[l] for l < k.
+bool solve_plane(std::size_t k, const Vec3& target, std::span<const HalfSpace> constraints, Vec3& out) {
+  const Vec3& nk = constraints[k].normal;
+  const double bk = constraints[k].bound;
+  Vec3 x = target + (bk - nk.dot(target)) * nk;  // the target's projection onto the plane
+  for (std::size_t l = 0; l < k; ++l) {
+    const Vec3& nl = constraints[l].normal;
+    const double bl = constraints[l].bound;
+    if (nl.dot(x) >= bl - kSatisfied) continue;
+    // The optimum now lies on the line where planes k and l meet.
+    Vec3 direction = nk.cross(nl);
+    const double sine = direction.norm();
+    if (sine < 1e-9) return false;  // parallel planes: constraint l is violated all over plane k
+    direction /= sine;
+    const double cosine = nk.dot(nl), det = sine * sine;
+    const Vec3 point = ((bk - cosine * bl) / det) * nk + ((bl - cosine * bk) / det) * nl;
+    if (!solve_line(point, direction, target, constraints, l, x)) return false;
   }
-  if (!any) {
-    out = nominal;
-    return true;
+  out = x;
+  return true;
+}
+
+// The constraints that can bind: with every bound <= 0 the origin is feasible, so the optimum lies within
+// |v - nominal| <= |nominal|, and a half-space that holds on that whole ball (normal . nominal - |nominal|
+// >= bound) changes nothing. Copies the others to `out`; returns how many.
+std::size_t binding_constraints(const Vec3& nominal, std::span<const HalfSpace> constraints, HalfSpace* out) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const auto& h : constraints) worst = std::max(worst, h.bound);
+  if (worst > 0.0) {
+    std::copy(constraints.begin(), constraints.end(), out);
+    return constraints.size();
   }
-  for (std::size_t k = 0; k < m; ++k) {
-    if (residual[k] <= 0.0) continue;
-    const Vec3 v = nominal + residual[k] * constraints[k].normal;
-    if (feasible(v, constraints)) {
-      out = v;
-      return true;
-    }
+  const double speed = nominal.norm();
+  std::size_t count = 0;
+  for (const auto& h : constraints)
+    if (h.normal.dot(nominal) - speed < h.bound + kSatisfied) out[count++] = h;
+  return count;
+}
+
+bool project_incremental(const Vec3& nominal, std::span<const HalfSpace> constraints, Vec3& out) {
+  Vec3 v = nominal;
+  for (std::size_t k = 0; k < constraints.size(); ++k) {
+    if (constraints[k].normal.dot(v) >= constraints[k].bound - kSatisfied) continue;
+    if (!solve_plane(k, nominal, constraints, v)) return false;
   }
-  for (std::size_t k = 0; k < m; ++k)
-    for (std::size_t l = k + 1; l < m; ++l) {
-      if (residual[k] <= 0.0 && residual[l] <= 0.0) continue;
-      const Vec3& a = constraints[k].normal;
-      const Vec3& b = constraints[l].normal;
-      const double cosine = a.dot(b);
-      const double det = 1.0 - cosine * cosine;
-      if (det < 1e-9) continue;
-      const double la = (residual[k] - cosine * residual[l]) / det;
-      const double lb = (residual[l] - cosine * residual[k]) / det;
-      if (la < 0.0 || lb < 0.0) continue;
-      const Vec3 v = nominal + la * a + lb * b;
-      if (feasible(v, constraints)) {
-        out = v;
-        return true;
-      }
-    }
-  for (std::size_t k = 0; k < m; ++k)
-    for (std::size_t l = k + 1; l < m; ++l)
-      for (std::size_t q = l + 1; q < m; ++q) {
-        if (residual[k] <= 0.0 && residual[l] <= 0.0 && residual[q] <= 0.0) continue;
-        Eigen::Matrix3d normals;
-        normals << constraints[k].normal, constraints[l].normal, constraints[q].normal;  // columns
-        const Eigen::Matrix3d gram = normals.transpose() * normals;
-        const double det = gram.determinant();
-        if (!(det > 1e-9)) continue;
-        const Vec3 lambda = gram.inverse() * Vec3(residual[k], residual[l], residual[q]);
-        if (lambda.minCoeff() < 0.0) continue;
-        const Vec3 v = nominal + normals * lambda;
-        if (feasible(v, constraints)) {
-          out = v;
-          return true;
-        }
-      }
-  return false;
+  out = v;
+  return true;
 }
 
 // The same problem by Hildreth's dual coordinate ascent (Hildreth, Naval Res. Logist. Q. 4, 1957) where the
-// active-set enumeration gives up: converges for several constraints; after kSolverSweeps sweeps without
+// constraints cannot all hold (vehicles already inside the safety distance from several sides): converges for several constraints; after kSolverSweeps sweeps without
 // convergence the iterate is pulled towards the origin until it meets every constraint (the origin is
 // feasible when every bound is <= 0, i.e. no pair is already too close).
-Vec3 project(const Vec3& nominal, std::span<const HalfSpace> constraints) {
+Vec3 project(const Vec3& nominal, std::span<const HalfSpace> all) {
+  std::array<HalfSpace, kMaxConstraints> kept;
+  const std::span<const HalfSpace> constraints(kept.data(), binding_constraints(nominal, all, kept.data()));
   Vec3 exact;
-  if (project_active_set(nominal, constraints, exact)) return exact;
+  if (project_incremental(nominal, constraints, exact)) return exact;
   std::array<double, kMaxConstraints> multiplier{};
   Vec3 v = nominal;
   for (int sweep = 0; sweep < kSolverSweeps; ++sweep) {
@@ -228,10 +244,13 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   for (std::size_t i = 0; i < n; ++i) {
     candidates_.clear();
     grid_.neighbours_by_distance(i, reach, candidates_);
-    // Nearest first, ties by index, so that a crowd keeps its closest kMaxConstraints.
-    const auto keep = candidates_.begin() + static_cast<std::ptrdiff_t>(
-                                                std::min(candidates_.size(), static_cast<std::size_t>(kMaxConstraints)));
-    std::partial_sort(candidates_.begin(), keep, candidates_.end());
+    // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
+    // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted.
+    auto keep = candidates_.end();
+    if (candidates_.size() > static_cast<std::size_t>(kMaxConstraints)) {
+      keep = candidates_.begin() + kMaxConstraints;
+      std::nth_element(candidates_.begin(), keep - 1, candidates_.end());
+    }
     for (auto it = candidates_.begin(); it != keep; ++it) neighbours_.push_back(it->second);
     neighbour_begin_[i + 1] = neighbours_.size();
   }

@@ -57,9 +57,10 @@ struct AvoidanceConfig {
   // right_hand_range turns its wanted velocity to the right, by right_hand_angle when the neighbour is
   // straight ahead at the safety distance. 0 turns it off (both angles). Layer 1 resolves two-vehicle encounters
   // before the barrier binds; in a crowd (layer 1 hands over) this turn is what makes the vehicles
-  // circulate round the jam, as at a roundabout, instead of pressing into it: 1.4 rad (80 degrees) took
-  // the 16-UAV antipodal swap from 15.8 s (0.4 rad) to 10.9 s (docs/avoidance.md).
-  double right_hand_angle = 1.4;  // rad
+  // circulate round the jam, as at a roundabout, instead of pressing into it: 1.2 rad (69 degrees) took
+  // the 16-UAV antipodal swap from 15.8 s (0.4 rad) to 11.8 s. Sensitive (docs/avoidance.md, "Open"):
+  // 1.3 and 1.4 rad broke the separation in fleet20-obstacles, and 1.3 missed the 3x bound.
+  double right_hand_angle = 1.2;  // rad
   // The angle while layer 1 holds the pass (a two-vehicle encounter, authority 1): a mild turn, so that
   // the pass stays the minimum-deviation one. Blended towards right_hand_angle as layer 1 hands over.
   double pass_right_hand_angle = 0.4;  // rad
