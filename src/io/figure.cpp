@@ -231,27 +231,47 @@ void Canvas::axes_box(int ticks, double label_size) {
   });
   if (ticks < 2) return;
   const auto saved = view_;
-  for (int k = 0; k < ticks; ++k) {
-    const double f = static_cast<double>(k) / (ticks - 1);
-    const double wx = v.x_min + f * (v.x_max - v.x_min);
-    const double wy = v.y_min + f * (v.y_max - v.y_min);
-    const double px = v.left + f * v.width;
-    const double py = v.top + v.height - f * v.height;
-    ops_.push_back([px, py, v](cairo_t* cr) {
+  const auto stroke = [this](double x0, double y0, double x1, double y1) {
+    ops_.push_back([x0, y0, x1, y1](cairo_t* cr) {
       cairo_save(cr);
       cairo_set_source_rgb(cr, 0, 0, 0);
       cairo_set_line_width(cr, 1.0);
-      cairo_move_to(cr, px, v.top + v.height);
-      cairo_line_to(cr, px, v.top + v.height + 4.0);
-      cairo_move_to(cr, v.left, py);
-      cairo_line_to(cr, v.left - 4.0, py);
+      cairo_move_to(cr, x0, y0);
+      cairo_line_to(cr, x1, y1);
       cairo_stroke(cr);
       cairo_restore(cr);
     });
+  };
+  const double x_span = v.x_max - v.x_min, y_span = v.y_max - v.y_min;
+  for (const double wx : nice_ticks(v.x_min, v.x_max, ticks)) {
+    const double px = v.left + (x_span > 0.0 ? (wx - v.x_min) / x_span : 0.0) * v.width;
+    stroke(px, v.top + v.height, px, v.top + v.height + 4.0);
     text_px(px, v.top + v.height + 6.0 + label_size, tick_label(wx), label_size, Anchor::centre);
+  }
+  for (const double wy : nice_ticks(v.y_min, v.y_max, ticks)) {
+    const double py = v.top + v.height - (y_span > 0.0 ? (wy - v.y_min) / y_span : 0.0) * v.height;
+    stroke(v.left, py, v.left - 4.0, py);
     text_px(v.left - 6.0, py + label_size / 3.0, tick_label(wy), label_size, Anchor::right);
   }
   view_ = saved;
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  if (!(std::isfinite(lo) && std::isfinite(hi)) || !(hi > lo)) return {lo, hi};
+  target = std::max(target, 2);
+  std::vector<double> best;
+  const int first_decade = static_cast<int>(std::floor(std::log10((hi - lo) / target))) - 1;
+  for (int decade = first_decade; decade <= first_decade + 2; ++decade)
+    for (const double mantissa : {1.0, 2.0, 2.5, 5.0}) {
+      const double step = mantissa * std::pow(10.0, decade);
+      const double k0 = std::ceil(lo / step - 1e-9), k1 = std::floor(hi / step + 1e-9);
+      if (k1 - k0 > 1000) continue;
+      std::vector<double> values;
+      for (double k = k0; k <= k1; k += 1.0) values.push_back(std::fabs(k) < 0.5 ? 0.0 : k * step);
+      const auto miss = [target](std::size_t count) { return std::abs(static_cast<int>(count) - target) + (count < 2 ? 100 : 0); };
+      if (best.empty() || miss(values.size()) < miss(best.size())) best = std::move(values);
+    }
+  return best;
 }
 
 void Canvas::replay(cairo_t* cr) const {

@@ -72,7 +72,8 @@ class Canvas {
             Rgb colour = {0, 0, 0});
   void text_px(double px, double py, const std::string& label, double size = 12.0, Anchor anchor = Anchor::left,
                Rgb colour = {0, 0, 0});
-  // The frame of the current view with `ticks` evenly spaced numbered ticks on each axis.
+  // The frame of the current view with about `ticks` numbered ticks on each axis, at round values
+  // (nice_ticks).
   void axes_box(int ticks = 5, double label_size = 10.0);
 
   // Write the recorded drawing. Throw std::runtime_error when the file cannot be written.
@@ -87,5 +88,10 @@ class Canvas {
   View view_;
   std::vector<Op> ops_;
 };
+
+// Tick values for an axis over [lo, hi]: the multiples of a step of 1, 2, 2.5 or 5 times a power of ten
+// that lie in [lo, hi], the step chosen so that their count is closest to `target` (at least 2 where the
+// range allows; lo and hi themselves when it is empty or not finite).
+std::vector<double> nice_ticks(double lo, double hi, int target);
 
 }  // namespace ef::io

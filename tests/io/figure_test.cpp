@@ -117,3 +117,37 @@ TEST(Canvas, ColormapIsClampedAndNaNSafe) {
   EXPECT_DOUBLE_EQ(nan.g, zero.g);
   EXPECT_DOUBLE_EQ(hi.b, one.b);
 }
+
+// Ticks at round values: inside the range, evenly spaced by 1, 2, 2.5 or 5 times a power of ten, every
+// value a whole multiple of the step, and about as many as asked.
+TEST(NiceTicks, RoundEvenlySpacedInsideTheRange) {
+  struct Case {
+    double lo, hi;
+    int target;
+  };
+  for (const Case c : {Case{0, 3.30908, 5}, Case{-1.7, 2.2, 5}, Case{0, 1, 5}, Case{0.0012, 0.0047, 4}, Case{-250, 1e4, 6},
+                       Case{3.9, 4.1, 5}, Case{0, 14.4, 5}, Case{-0.3, 0.3, 3}}) {
+    const auto t = ef::io::nice_ticks(c.lo, c.hi, c.target);
+    ASSERT_GE(t.size(), 2u) << c.lo << " " << c.hi;
+    EXPECT_LE(std::abs(static_cast<int>(t.size()) - c.target), 2) << c.lo << " " << c.hi;
+    const double step = t[1] - t[0];
+    const double decade = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double mantissa = step / decade;
+    EXPECT_TRUE(std::fabs(mantissa - 1) < 1e-9 || std::fabs(mantissa - 2) < 1e-9 || std::fabs(mantissa - 2.5) < 1e-9 ||
+                std::fabs(mantissa - 5) < 1e-9)
+        << "step " << step;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      EXPECT_GE(t[k], c.lo - 1e-9 * step);
+      EXPECT_LE(t[k], c.hi + 1e-9 * step);
+      EXPECT_NEAR(t[k] / step, std::round(t[k] / step), 1e-9);
+      if (k > 0) {
+        EXPECT_NEAR(t[k] - t[k - 1], step, 1e-9 * step);
+      }
+    }
+  }
+  // The range [0, 3.30908] of a flown path gets 0, 1, 2, 3, not raw fractions of the extremes.
+  EXPECT_EQ(ef::io::nice_ticks(0, 3.30908, 5), (std::vector<double>{0, 1, 2, 3}));
+  // Degenerate ranges: the ends.
+  EXPECT_EQ(ef::io::nice_ticks(2, 2, 5).size(), 2u);
+  EXPECT_EQ(ef::io::nice_ticks(0, std::nan(""), 5).size(), 2u);
+}
