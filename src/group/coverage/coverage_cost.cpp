@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdlib>
@@ -100,11 +101,15 @@ struct CoverageKernel::Impl {
   std::vector<Node> nodes;
   std::vector<int> tasks;
   // Row prefix sums (squared cost only): for each cell c of a tile row that starts at cell a (the
-  // tile's first x), [level][k] = sum over cells a..c of phi_m u^k, k = 0, 1, 2, with u = x - o_x the
-  // offset from the tile's centre. Local offsets keep S2 - 2 u_p S1 + u_p^2 S0 free of cancellation.
+  // tile's first x), record[2m + k] = sum over cells a..c of phi_m u^k, k = 0, 1, and record[2M] =
+  // sum over cells a..c and all levels of phi_m u^2, with u = x - o_x the offset from the tile's
+  // centre. Local offsets keep S2 - 2 u_p S1 + u_p^2 S0 free of cancellation. S2 enters the cost with
+  // weight 1 whoever owns the cells, so one sum over the levels serves them all: at M = 3 a record is
+  // 7 doubles, padded to 8, one cache line (the sweep reads one record per run, at scattered places).
   // Stored tile by tile, row by row (slot = task_slot[t] + row-in-tile * tile width + x - a), so a
   // tile's rows lie next to each other in memory.
-  std::vector<double, HugePageAllocator<double>> prefix;  // [slot][level][3]
+  std::size_t stride = 0;                                 // doubles per record
+  std::vector<double, HugePageAllocator<double>> prefix;  // [slot][stride]
   std::vector<std::size_t> task_slot;  // first slot of each task
   std::vector<std::size_t> task_row;   // first entry in row_has_mass of each task
   std::vector<char> row_has_mass;      // per tile row: whether any level has mass on it
@@ -120,6 +125,25 @@ struct CoverageKernel::Impl {
     std::vector<int> row_cands;                  // row sweep: the row's candidates (UAV indices)
     std::vector<double> row_px, row_e, row_f;    // their x, (y, z) part of f, f at the run's start
     std::vector<int> row_top;                    // positions in row_cands of the top M, by rank
+    // A planned row (sweep_row): its runs, integrated one row later so that the prefix records they
+    // read, prefetched when the row is planned, have arrived by then. Two plans, used in turn.
+    struct RowPlan {
+      const double* P = nullptr;  // the prefix at the row's first cell
+      std::size_t row = 0;        // grid index of the row's first cell
+      int x0 = 0;
+      double qy = 0.0, qz = 0.0;
+      std::vector<int> end;       // per run: one past its last cell
+      std::vector<int> owner;     // per run and rank: the UAV
+      std::vector<double> up, e;  // per run and rank: its x offset from the tile centre, (y, z) part of f
+      void clear() {
+        end.clear();
+        owner.clear();
+        up.clear();
+        e.clear();
+      }
+    };
+    std::array<RowPlan, 2> plans;
+    int pending = -1;  // the plan still to integrate, or -1
     Neumaier cost;
   };
   struct TaskResult {
@@ -245,10 +269,14 @@ struct CoverageKernel::Impl {
 
   void build_prefix() {
     const Grid& grid = problem.grid;
-    const std::size_t stride = 3 * static_cast<std::size_t>(levels);
+    const auto uM = static_cast<std::size_t>(levels);
+    // 2M + 1 doubles, padded to a power of two up to a cache line (8), to whole lines beyond.
+    stride = 2 * uM + 1;
+    stride = stride <= 8 ? std::bit_ceil(stride) : (stride + 7) / 8 * 8;
     prefix.assign(grid.size() * stride, 0.0);
     prefix.shrink_to_fit();
     std::size_t slot = 0;
+    std::vector<Neumaier> s0(uM), s1(uM);
     for (int t : tasks) {
       const Node& tile = nodes[static_cast<std::size_t>(t)];
       task_slot.push_back(slot);
@@ -256,26 +284,26 @@ struct CoverageKernel::Impl {
       for (int z = tile.a[2]; z < tile.b[2]; ++z)
         for (int y = tile.a[1]; y < tile.b[1]; ++y) {
           const std::size_t row = grid.index(tile.a[0], y, z);
-          bool mass = false;
-          for (int m = 0; m < levels; ++m) {
-            const auto& phi = problem.density[static_cast<std::size_t>(m)];
-            // Compensated running sums: each stored prefix is within an ulp or so of the exact sum.
-            Neumaier s0, s1, s2;
-            for (int x = tile.a[0]; x < tile.b[0]; ++x) {
-              const std::size_t cell = row + static_cast<std::size_t>(x - tile.a[0]);
-              const double w = phi[cell];
-              const double u = centre[0][static_cast<std::size_t>(x)] - tile.o[0];
-              s0.add(w);
-              s1.add(w * u);
+          // Compensated running sums: each stored prefix is within an ulp or so of the exact sum.
+          std::fill(s0.begin(), s0.end(), Neumaier{});
+          std::fill(s1.begin(), s1.end(), Neumaier{});
+          Neumaier s2;
+          for (int x = tile.a[0]; x < tile.b[0]; ++x) {
+            const std::size_t cell = row + static_cast<std::size_t>(x - tile.a[0]);
+            const double u = centre[0][static_cast<std::size_t>(x)] - tile.o[0];
+            double* out = prefix.data() + (slot + static_cast<std::size_t>(x - tile.a[0])) * stride;
+            for (std::size_t m = 0; m < uM; ++m) {
+              const double w = problem.density[m][cell];
+              s0[m].add(w);
+              s1[m].add(w * u);
               s2.add(w * u * u);
-              double* out = prefix.data() + (slot + static_cast<std::size_t>(x - tile.a[0])) * stride +
-                            3 * static_cast<std::size_t>(m);
-              out[0] = s0.value();
-              out[1] = s1.value();
-              out[2] = s2.value();
+              out[2 * m] = s0[m].value();
+              out[2 * m + 1] = s1[m].value();
             }
-            mass = mass || s0.value() != 0.0;
+            out[2 * uM] = s2.value();
           }
+          bool mass = false;
+          for (const auto& level : s0) mass = mass || level.value() != 0.0;
           row_has_mass.push_back(mass ? 1 : 0);
           slot += static_cast<std::size_t>(tile.b[0] - tile.a[0]);
         }
@@ -368,17 +396,17 @@ struct CoverageKernel::Impl {
   // crossing, so cells near a crossing start a run of their own and are decided there exactly, as
   // the cell-by-cell definition decides them (ties by index). Cost per row: O(C (1 + E)), C the
   // row's candidates, E the changes of the ordered top M along the row.
-  // `slot`: the row's first slot in `prefix`; `next_row`: whether the next slots hold the tile's next row.
-  void sweep_row(const Node& tile, int y, int z, std::size_t slot, bool next_row, const std::vector<int>& tile_cands,
+  // `slot`: the row's first slot in `prefix`. The row is planned here (its runs and their owners) and
+  // integrated by flush_row when the next row has been planned, so that the prefix records of its runs,
+  // prefetched now, are in cache by then.
+  void sweep_row(const Node& tile, int y, int z, std::size_t slot, const std::vector<int>& tile_cands,
                  const std::vector<Vec3>& p, Scratch& s, ResponsibilityRegions* regions) const {
     const Grid& grid = problem.grid;
     const int M = levels;
     const auto uM = static_cast<std::size_t>(M);
     const int x0 = tile.a[0], x1 = tile.b[0];
     const std::size_t row = grid.index(x0, y, z);
-    const std::size_t stride = 3 * uM;
     const double* P = prefix.data() + slot * stride;  // P + (x - x0) * stride: the prefix at cell x
-    const std::size_t row_doubles = static_cast<std::size_t>(x1 - x0) * stride;
     const double qy = centre[1][static_cast<std::size_t>(y)], qz = centre[2][static_cast<std::size_t>(z)];
     // Row culling, cull() on the row's segment: f_min = (x-distance to [lo_x, hi_x])^2 + e and
     // f_max = (x-distance to the farther end)^2 + e; keep f_min <= the M-th smallest f_max.
@@ -430,8 +458,15 @@ struct CoverageKernel::Impl {
     const double* e = s.row_e.data();
     double* f = s.row_f.data();
     int* top = s.row_top.data();
+    const int plan_index = s.pending == 0 ? 1 : 0;
+    Scratch::RowPlan& plan = s.plans[static_cast<std::size_t>(plan_index)];
+    plan.clear();
+    plan.P = P;
+    plan.row = row;
+    plan.x0 = x0;
+    plan.qy = qy;
+    plan.qz = qz;
     int x = x0;
-    const double* loP = nullptr;  // the prefix before the run (at its previous cell)
     while (x < x1) {
       const double qx = centre[0][static_cast<std::size_t>(x)];
       // The exact order at cell x, as the cell-by-cell definition computes it.
@@ -471,41 +506,74 @@ struct CoverageKernel::Impl {
       }
       // Outsiders against the M-th: the top's own entries get f = inf, which bounds nothing.
       for (std::size_t m = 0; m < uM; ++m) f[top[m]] = inf;
-      for (std::size_t k = 0; k < C; ++k) limit = std::min(limit, bound(f_last, px_last, e_last, f[k], px[k], e[k]));
+      // Four partial minima: the divisions overlap instead of queueing behind one chain of min.
+      std::array<double, 4> part{inf, inf, inf, inf};
+      std::size_t k = 0;
+      for (; k + 4 <= C; k += 4)
+        for (std::size_t l = 0; l < 4; ++l)
+          part[l] = std::min(part[l], bound(f_last, px_last, e_last, f[k + l], px[k + l], e[k + l]));
+      for (; k < C; ++k) part[0] = std::min(part[0], bound(f_last, px_last, e_last, f[k], px[k], e[k]));
+      limit = std::min({limit, part[0], part[1], part[2], part[3]});
       // The run is the cells from x whose centres lie before `limit`: centre_j = lo + (j + 1/2) h.
       int end = x1;
       const double guess = (limit - grid_lo_x) / cell_x - 0.5;
       if (guess < static_cast<double>(x1)) end = std::max(x + 1, static_cast<int>(std::ceil(guess)));
       while (end > x + 1 && !(centre[0][static_cast<std::size_t>(end - 1)] < limit)) --end;
       while (end < x1 && centre[0][static_cast<std::size_t>(end)] < limit) ++end;
-      // Integrate cells [x, end) per level.
+      // The prefix record at the run's last cell is read when this row is integrated, a row from now:
+      // fetch it now (the prefix array is far larger than the caches).
       const double* hiP = P + static_cast<std::size_t>(end - 1 - x0) * stride;
-      // The order's boundaries move little from row to row: fetch the next row's prefix where this
-      // run ends, ahead of its use (the prefix array is far larger than the caches).
-      if (next_row) {
-        __builtin_prefetch(hiP + row_doubles);
-        __builtin_prefetch(hiP + row_doubles + stride - 1);
-      }
+      __builtin_prefetch(hiP);
+      if (stride > 8) __builtin_prefetch(hiP + stride - 1);
+      plan.end.push_back(end);
       for (std::size_t m = 0; m < uM; ++m) {
         const auto k = static_cast<std::size_t>(top[m]);
-        const int i = s.row_cands[k];
-        const double S0 = hiP[3 * m] - (loP ? loP[3 * m] : 0.0);
+        plan.owner.push_back(s.row_cands[k]);
+        plan.up.push_back(px[k] - ox);
+        plan.e.push_back(e[k]);
+      }
+      x = end;
+    }
+    flush_row(s, p, regions);
+    s.pending = plan_index;
+  }
+
+  // Integrates the pending row plan, if any: each run [start, end) per level from the prefix sums,
+  // sum phi |c - p|^2 = S2 - 2 u_p S1 + (u_p^2 + e) S0 and eq. (5) 2 sum phi (p - c) =
+  // 2 (S0 u_p - S1, S0 (y_p - y), S0 (z_p - z)).
+  void flush_row(Scratch& s, const std::vector<Vec3>& p, ResponsibilityRegions* regions) const {
+    if (s.pending < 0) return;
+    const Scratch::RowPlan& plan = s.plans[static_cast<std::size_t>(s.pending)];
+    s.pending = -1;
+    const Grid& grid = problem.grid;
+    const auto uM = static_cast<std::size_t>(levels);
+    const double* loP = nullptr;  // the prefix before the run (at its previous cell)
+    int x = plan.x0;
+    for (std::size_t r = 0; r < plan.end.size(); ++r) {
+      const int end = plan.end[r];
+      const double* hiP = plan.P + static_cast<std::size_t>(end - 1 - plan.x0) * stride;
+      const auto run = [&](std::size_t k) { return hiP[k] - (loP ? loP[k] : 0.0); };
+      double cost = run(2 * uM);  // sum phi u^2 over the run and every level
+      for (std::size_t m = 0; m < uM; ++m) {
+        const std::size_t at = r * uM + m;
+        const int i = plan.owner[at];
+        const double S0 = run(2 * m);
         if (S0 != 0.0) {
-          const double S1 = hiP[3 * m + 1] - (loP ? loP[3 * m + 1] : 0.0);
-          const double S2 = hiP[3 * m + 2] - (loP ? loP[3 * m + 2] : 0.0);
+          const double S1 = run(2 * m + 1);
           const Vec3& pi = p[static_cast<std::size_t>(i)];
-          const double up = px[k] - ox;
-          s.cost.add(S2 - 2.0 * up * S1 + (up * up + e[k]) * S0);
-          accumulate(s, i, 2.0 * (S0 * up - S1), 2.0 * S0 * (pi[1] - qy), 2.0 * S0 * (pi[2] - qz), 2.0 * S0, S0);
+          const double up = plan.up[at];
+          cost += (up * up + plan.e[at]) * S0 - 2.0 * up * S1;
+          accumulate(s, i, 2.0 * (S0 * up - S1), 2.0 * S0 * (pi[1] - plan.qy), 2.0 * S0 * (pi[2] - plan.qz), 2.0 * S0, S0);
         }
         if (regions) {
           auto& owner = regions->owner[m];
           for (int c = x; c < end; ++c) {
-            const std::size_t cell = row + static_cast<std::size_t>(c - x0);
+            const std::size_t cell = plan.row + static_cast<std::size_t>(c - plan.x0);
             owner[cell] = grid.blocked(cell) ? -1 : i;
           }
         }
       }
+      s.cost.add(cost);
       loP = hiP;
       x = end;
     }
@@ -579,12 +647,12 @@ struct CoverageKernel::Impl {
         cull(tile.lo, tile.hi, all, p, s, s.candidates[0]);
         const auto t = static_cast<std::size_t>(task);
         const std::size_t width = static_cast<std::size_t>(tile.b[0] - tile.a[0]);
-        const std::size_t tile_rows = static_cast<std::size_t>(tile.b[1] - tile.a[1]) * static_cast<std::size_t>(tile.b[2] - tile.a[2]);
         std::size_t r = 0;
         for (int z = tile.a[2]; z < tile.b[2]; ++z)
           for (int y = tile.a[1]; y < tile.b[1]; ++y, ++r)
             if (regions != nullptr || row_has_mass[task_row[t] + r])
-              sweep_row(tile, y, z, task_slot[t] + r * width, r + 1 < tile_rows, s.candidates[0], p, s, regions);
+              sweep_row(tile, y, z, task_slot[t] + r * width, s.candidates[0], p, s, regions);
+        flush_row(s, p, regions);
       }
     } else {
       visit(idx, all, 0, p, s, regions);
