@@ -34,26 +34,49 @@ void NeighbourGrid::build(std::span<const Vec3> points, double cell_size) {
     entries_.emplace_back(key_of(c[0], c[1], c[2]), i);
   }
   std::sort(entries_.begin(), entries_.end());
+  cached_ = false;
 }
 
 void NeighbourGrid::neighbours_by_distance(std::size_t self, double radius,
                                            std::vector<std::pair<double, std::size_t>>& out) const {
+  const std::size_t first = out.size();
+  out.resize(first + points_.size());
+  out.resize(first + neighbours_by_distance(self, radius, out.data() + first));
+}
+
+std::size_t NeighbourGrid::neighbours_by_distance(std::size_t self, double radius,
+                                                  std::pair<double, std::size_t>* out) const {
   assert(radius <= cell_size_ * (1.0 + 1e-12));
   const Vec3& p = points_[self];
   const auto c = cell_of(p);
   const double radius2 = radius * radius;
-  for (std::int64_t dx = -1; dx <= 1; ++dx)
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      // The three cells along z are consecutive keys (z is the lowest field): one search for the run.
-      const Key low = key_of(c[0] + dx, c[1] + dy, c[2] - 1);
-      const Key high = key_of(c[0] + dx, c[1] + dy, c[2] + 1);
-      auto it = std::lower_bound(entries_.begin(), entries_.end(), std::pair<Key, std::size_t>{low, 0});
-      for (; it != entries_.end() && it->first <= high; ++it) {
-        if (it->second == self) continue;
-        const double d2 = (points_[it->second] - p).squaredNorm();
-        if (d2 <= radius2) out.emplace_back(d2, it->second);
-      }
+  if (!cached_ || c != cached_cell_) {
+    // One key range per x column: from cell (x, y - 1, z - 1) to cell (x, y + 1, z + 1). Between them lie
+    // only points of the same x and y within one cell but of other altitudes (none in a flat fleet); the
+    // distance test below drops them.
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      const Key low = key_of(c[0] + dx, c[1] - 1, c[2] - 1);
+      const Key high = key_of(c[0] + dx, c[1] + 1, c[2] + 1);
+      const auto by_key = [](const std::pair<Key, std::size_t>& e, Key k) { return e.first < k; };
+      const auto first = std::lower_bound(entries_.begin(), entries_.end(), low, by_key);
+      auto last = first;
+      while (last != entries_.end() && last->first <= high) ++last;
+      columns_[static_cast<std::size_t>(dx + 1)] = {static_cast<std::size_t>(first - entries_.begin()),
+                                                    static_cast<std::size_t>(last - entries_.begin())};
     }
+    cached_ = true;
+    cached_cell_ = c;
+  }
+  // Branch-free: write every candidate, keep those within the radius.
+  std::size_t count = 0;
+  for (const auto& [first, last] : columns_)
+    for (std::size_t e = first; e < last; ++e) {
+      const std::size_t j = entries_[e].second;
+      const double d2 = (points_[j] - p).squaredNorm();
+      out[count] = {d2, j};
+      count += static_cast<std::size_t>((d2 <= radius2) & (j != self));
+    }
+  return count;
 }
 
 void NeighbourGrid::neighbours(std::size_t self, double radius, std::vector<std::size_t>& out) const {

@@ -89,8 +89,10 @@ std::size_t binding_constraints(const Vec3& nominal, std::span<const HalfSpace> 
   }
   const double speed = nominal.norm();
   std::size_t count = 0;
-  for (const auto& h : constraints)
-    if (h.normal.dot(nominal) - speed < h.bound + kSatisfied) out[count++] = h;
+  for (const auto& h : constraints) {  // branch-free: write each, keep those that can bind
+    out[count] = h;
+    count += static_cast<std::size_t>(h.normal.dot(nominal) - speed < h.bound + kSatisfied);
+  }
   return count;
 }
 
@@ -240,23 +242,30 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   if (passing) reach = std::max(reach, c.pass_range + c.pass_brake_range + 2.0 * farthest_reference);
   grid_.build(positions_, reach);
   neighbours_.clear();
-  neighbour_begin_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    candidates_.clear();
-    grid_.neighbours_by_distance(i, reach, candidates_);
+  if (candidates_.size() < n) candidates_.resize(n);  // room for every vehicle: the grid writes unchecked
+  neighbour_begin_.resize(n);
+  neighbour_end_.resize(n);
+  // In cell order, so that the vehicles of one cell share the grid's column look-ups.
+  for (const auto& entry : grid_.order()) {
+    const std::size_t i = entry.second;
+    neighbour_begin_[i] = neighbours_.size();
+    const std::size_t found = grid_.neighbours_by_distance(i, reach, candidates_.data());
+    const auto candidates_end = candidates_.begin() + static_cast<std::ptrdiff_t>(found);
     // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
     // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted.
-    auto keep = candidates_.end();
-    if (candidates_.size() > static_cast<std::size_t>(kMaxConstraints)) {
+    auto keep = candidates_end;
+    if (found > static_cast<std::size_t>(kMaxConstraints)) {
       keep = candidates_.begin() + kMaxConstraints;
-      std::nth_element(candidates_.begin(), keep - 1, candidates_.end());
+      std::nth_element(candidates_.begin(), keep - 1, candidates_end, [](const auto& a, const auto& b) {
+        return a.first < b.first || (a.first == b.first && a.second < b.second);
+      });
     }
     for (auto it = candidates_.begin(); it != keep; ++it) neighbours_.push_back(it->second);
-    neighbour_begin_[i + 1] = neighbours_.size();
+    neighbour_end_[i] = neighbours_.size();
   }
   auto list = [&](std::size_t i) {
     return std::span<const std::size_t>(neighbours_.data() + neighbour_begin_[i],
-                                        neighbour_begin_[i + 1] - neighbour_begin_[i]);
+                                        neighbour_end_[i] - neighbour_begin_[i]);
   };
 
   // Layer 1a: a pair in a passing manoeuvre slows so that its references approach (and then separate)
@@ -269,16 +278,20 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   // barrier with its right-hand rule resolves the crowd. authority_[i] = 1 - (presence of i's
   // second-strongest conflict), presence = 1 within pass_range, 0 beyond the braking range; a pair acts
   // with the smaller authority of its two vehicles, so both still treat it alike.
-  pass_.resize(neighbours_.size());
+  // Only the active conflicts are kept (compactly, per vehicle): the later loops visit just those.
+  pass_.clear();
+  pass_begin_.assign(n + 1, 0);
   authority_.assign(n, 1.0);
   if (passing) {
     for (std::size_t i = 0; i < n; ++i) {
       double strongest = 0.0, second = 0.0;
-      for (std::size_t k = neighbour_begin_[i]; k < neighbour_begin_[i + 1]; ++k) {
+      pass_begin_[i] = pass_.size();
+      for (std::size_t k = neighbour_begin_[i]; k < neighbour_end_[i]; ++k) {
         const std::size_t j = neighbours_[k];
-        const PassConflict& pc = pass_[k] = pass_conflict(c, i, j, references_[i].position, references_[i].velocity,
-                                                          references_[j].position, references_[j].velocity);
+        const PassConflict pc = pass_conflict(c, i, j, references_[i].position, references_[i].velocity,
+                                              references_[j].position, references_[j].velocity);
         if (!pc.active) continue;
+        pass_.push_back({j, pc});
         const double presence = 1.0 - smoothstep((pc.distance - c.pass_range) / c.pass_brake_range);
         if (presence > strongest) {
           second = strongest;
@@ -289,11 +302,10 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       }
       authority_[i] = 1.0 - second;
     }
+    pass_begin_[n] = pass_.size();
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = neighbour_begin_[i]; k < neighbour_begin_[i + 1]; ++k) {
-        const PassConflict& pc = pass_[k];
-        if (!pc.active) continue;
-        const std::size_t j = neighbours_[k];
+      for (std::size_t k = pass_begin_[i]; k < pass_begin_[i + 1]; ++k) {
+        const auto& [j, pc] = pass_[k];
         const double authority = std::min(authority_[i], authority_[j]);
         if (authority <= 0.0) continue;
         const double rate = std::abs(pc.away.dot(references_[i].velocity - references_[j].velocity));
@@ -316,10 +328,9 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     // which the pair's references approach or separate.
     Vec3 offset = Vec3::Zero(), offset_rate = Vec3::Zero(), offset_acceleration = Vec3::Zero();
     if (passing) {
-      for (std::size_t k = neighbour_begin_[i]; k < neighbour_begin_[i + 1]; ++k) {
-        const std::size_t j = neighbours_[k];
-        const PassConflict& pc = pass_[k];  // layer 1a's, for the same references
-        if (!pc.active || pc.distance >= c.pass_range) continue;
+      for (std::size_t k = pass_begin_[i]; k < pass_begin_[i + 1]; ++k) {
+        const auto& [j, pc] = pass_[k];  // layer 1a's, for the same references
+        if (pc.distance >= c.pass_range) continue;
         // The authority counts as constant here: in a two-vehicle pass it is 1.
         const double authority = std::min(authority_[i], authority_[j]);
         if (authority <= 0.0) continue;
@@ -357,6 +368,11 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     const double desired_speed = desired.norm();
     // Beyond this distance 0.5 gamma h > 2 |desired| (below): the pair cannot bind.
     const double binding = safety + 4.0 * desired_speed / gamma + 1e-6;
+    // Right-hand rule factors (zero where the rule is off).
+    const double wanted_speed = wanted.norm();
+    const bool right_hand = right_hand_angle > 0.0 && wanted_speed > 1e-9 && c.right_hand_range > safety;
+    const double proximity_scale = right_hand ? 1.0 / (c.right_hand_range - safety) : 0.0;
+    const double inverse_speed = right_hand ? 1.0 / wanted_speed : 0.0;
     for (std::size_t j : list(i)) {
       Vec3 away = positions_[i] - positions_[j];
       const double distance2 = away.squaredNorm();
@@ -380,14 +396,10 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = j;
       constraints[count++] = {away, bound};
-      // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead).
-      const double speed = wanted.norm();
-      const double closing = -away.dot(wanted);
-      if (right_hand_angle > 0.0 && closing > 0.0 && speed > 1e-9 && distance < c.right_hand_range &&
-          c.right_hand_range > safety) {
-        const double proximity = std::clamp((c.right_hand_range - distance) / (c.right_hand_range - safety), 0.0, 1.0);
-        blocking = std::max(blocking, proximity * closing / speed);
-      }
+      // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead;
+      // 0 beyond right_hand_range or when not closing in). Branch-free: it runs for every constraint.
+      const double proximity = std::clamp((c.right_hand_range - distance) * proximity_scale, 0.0, 1.0);
+      blocking = std::max(blocking, proximity * std::max(0.0, -away.dot(wanted)) * inverse_speed);
     }
     if (blocking > 0.0) {
       // Turn the wanted velocity to the right (clockwise seen from above, z up).

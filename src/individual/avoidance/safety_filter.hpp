@@ -120,9 +120,12 @@ class SafetyFilter {
   std::vector<double> authority_;  // layer 1's share of each vehicle's passes (crowd handover)
   std::vector<Vec3> offset_;
   std::vector<std::size_t> neighbours_;      // all lists, flat
-  std::vector<std::size_t> neighbour_begin_;  // list of i: [begin[i], begin[i + 1])
-  std::vector<std::pair<double, std::size_t>> candidates_;
-  std::vector<detail::PassConflict> pass_;                   // parallel to neighbours_  // one query's (squared distance, index)
+  std::vector<std::size_t> neighbour_begin_;  // list of i: [begin[i], end[i])
+  std::vector<std::size_t> neighbour_end_;
+  std::vector<std::pair<double, std::size_t>> candidates_;  // one query's (squared distance, index)
+  // Layer 1's active conflicts (neighbour, conflict), those of vehicle i in [pass_begin_[i], pass_begin_[i + 1]).
+  std::vector<std::pair<std::size_t, detail::PassConflict>> pass_;
+  std::vector<std::size_t> pass_begin_;
   std::size_t modified_ = 0;
   std::size_t constrained_ = 0;
 };
