@@ -1,4 +1,5 @@
 // `eventfleet plan` (cli.md): one path on a scenario's grid, or the Moving AI benchmark mode.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include "core/scenario.hpp"
 #include "individual/planning/grid_planner.hpp"
 #include "individual/planning/line_of_sight.hpp"
+#include "io/plan_figure.hpp"
 
 namespace ef::app {
 
@@ -55,16 +57,64 @@ nlohmann::json point_json(const Vec3& p, int dims) {
   return a;
 }
 
-int plan_on_scenario(const std::string& scenario_file, const std::string& from, const std::string& to, bool json) {
+// DIR for --out, created if need be; InputError when it cannot be.
+void prepare_out_dir(const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec || !std::filesystem::is_directory(out_dir)) throw InputError(fmt::format("--out: cannot create directory '{}'", out_dir));
+}
+
+std::vector<std::array<double, 2>> figure_points(const Grid& grid, const std::vector<Cell>& cells) {
+  std::vector<std::array<double, 2>> points;
+  for (const Cell& c : cells) {
+    const Vec3 p = grid.centre(c);
+    points.push_back({p[0], p[1]});
+  }
+  return points;
+}
+
+int plan_on_scenario(const std::string& scenario_file, const std::string& from, const std::string& to, bool json,
+                     const std::string& out_dir) {
   const Scenario scenario = load_scenario(scenario_file);
   const Grid& grid = scenario.grid;
   const int dims = grid.dims();
+  if (!out_dir.empty() && dims != 2) throw InputError(fmt::format("--out: the figure needs a 2-D domain (this one is {}-D)", dims));
   GridPlanner planner(grid);
-  const Cell start = planner.snap(parse_point(from, dims, "--from"), "--from");
   const Cell goal = planner.snap(parse_point(to, dims, "--to"), "--to");
-  const planning::PlanResult r = planner.plan(start, goal);
 
-  if (json) {
+  // Without --from: every vehicle of the fleet from its start, in fleet order, each among its shortest
+  // paths taking the one that overlaps least with those planned before it (the paper's Fig. 6,
+  // ERRATA note 10).
+  struct Planned {
+    std::string id;
+    planning::PlanResult result;
+  };
+  std::vector<Planned> planned;
+  if (from.empty()) {
+    planning::Reservations reserved(grid);
+    for (const auto& v : scenario.vehicles) {
+      const Cell start = planner.snap(v.start, fmt::format("fleet.vehicles.{}.start", v.id));
+      planned.push_back({v.id, planner.plan(start, goal, &reserved)});
+      if (planned.back().result.found) reserved.add_path(planned.back().result.cells);
+    }
+  } else {
+    const Cell start = planner.snap(parse_point(from, dims, "--from"), "--from");
+    planned.push_back({"path", planner.plan(start, goal)});
+  }
+
+  if (!out_dir.empty()) {
+    prepare_out_dir(out_dir);
+    std::vector<io::PlannedPathFigure> figure;
+    for (const auto& p : planned)
+      figure.push_back({p.id, p.result.found ? figure_points(grid, p.result.cells) : std::vector<std::array<double, 2>>{},
+                        p.result.grid_length});
+    io::write_plan_figure(out_dir, grid, figure,
+                          fmt::format("{}: A* shortest paths on {} x {} cells", scenario.name.empty() ? "plan" : scenario.name,
+                                      grid.cells()[0], grid.cells()[1]));
+    std::cerr << "plan: wrote " << (std::filesystem::path(out_dir) / "plan.png").string() << " and .svg\n";
+  }
+
+  const auto path_json = [&](const planning::PlanResult& r) {
     nlohmann::json out;
     out["length"] = r.found ? nlohmann::json(r.grid_length) : nlohmann::json(nullptr);
     out["path"] = nlohmann::json::array();
@@ -74,17 +124,36 @@ int plan_on_scenario(const std::string& scenario_file, const std::string& from, 
     for (const Vec3& p : planning::flight_waypoints(grid, r.waypoints, scenario.domain.altitude))
       out["waypoints"].push_back({p[0], p[1], p[2]});
     out["expanded"] = r.expanded;
-    std::cout << out.dump() << "\n";
+    return out;
+  };
+  if (json) {
+    if (from.empty()) {
+      nlohmann::json out{{"paths", nlohmann::json::array()}};
+      for (const auto& p : planned) {
+        nlohmann::json one = path_json(p.result);
+        one["vehicle"] = p.id;
+        one["overlap"] = p.result.overlap;
+        out["paths"].push_back(std::move(one));
+      }
+      std::cout << out.dump() << "\n";
+    } else {
+      std::cout << path_json(planned.front().result).dump() << "\n";
+    }
     return 0;
   }
-  if (!r.found) {
-    std::cout << "no path: the goal cannot be reached from the start\n";
-    return 0;
+  for (const auto& p : planned) {
+    const planning::PlanResult& r = p.result;
+    if (from.empty()) std::cout << p.id << ": ";
+    if (!r.found) {
+      std::cout << "no path: the goal cannot be reached from the start\n";
+      continue;
+    }
+    std::cout << fmt::format("grid path: {} cells, length {:.6f}", r.cells.size(), r.grid_length);
+    if (from.empty()) std::cout << fmt::format(", {} cells shared with the paths before it", r.overlap);
+    std::cout << fmt::format("\nshortened: {} waypoints, length {:.6f}\n", r.waypoints.size(), r.shortened_length);
+    for (const Vec3& w : planning::flight_waypoints(grid, r.waypoints, scenario.domain.altitude))
+      std::cout << fmt::format("  {:.4f} {:.4f} {:.4f}\n", w[0], w[1], w[2]);
   }
-  std::cout << fmt::format("grid path: {} cells, length {:.6f}\n", r.cells.size(), r.grid_length);
-  std::cout << fmt::format("shortened: {} waypoints, length {:.6f}\n", r.waypoints.size(), r.shortened_length);
-  for (const Vec3& p : planning::flight_waypoints(grid, r.waypoints, scenario.domain.altitude))
-    std::cout << fmt::format("  {:.4f} {:.4f} {:.4f}\n", p[0], p[1], p[2]);
   return 0;
 }
 
@@ -160,16 +229,19 @@ int plan_movingai(const std::string& map_file, const std::string& scen_file, boo
 void add_plan_command(CLI::App& root, int& exit_code) {
   auto* sub = root.add_subcommand("plan", "Plan a shortest grid path (A*, section III-B), or run a Moving AI benchmark");
   struct Options {
-    std::string scenario, from, to, map, scen;
+    std::string scenario, from, to, map, scen, out;
     bool json = false;
   };
   auto options = std::make_shared<Options>();
   sub->add_option("scenario", options->scenario, "Scenario file (with --from and --to)");
-  sub->add_option("--from", options->from, "Start point X,Y[,Z] in domain coordinates");
+  sub->add_option("--from", options->from,
+                  "Start point X,Y[,Z] in domain coordinates (without it: every vehicle of the fleet from its start, "
+                  "the paper's Fig. 6)");
   sub->add_option("--to", options->to, "Goal point X,Y[,Z] in domain coordinates");
   sub->add_option("--map", options->map, "Moving AI .map file (with --scen)");
   sub->add_option("--scen", options->scen, "Moving AI .scen file (with --map)");
   sub->add_flag("--json", options->json, "Write one JSON document to stdout");
+  sub->add_option("--out", options->out, "Folder for the figure of the paths (plan.png, plan.svg; 2-D scenarios)");
   sub->callback([options, &exit_code] {
     const Options& o = *options;
     const bool benchmark_mode = !o.map.empty() || !o.scen.empty();
@@ -178,13 +250,13 @@ void add_plan_command(CLI::App& root, int& exit_code) {
       if (o.scen.empty()) throw InputError("--scen: missing (the Moving AI mode needs --map FILE.map and --scen FILE.scen)");
       if (!o.scenario.empty() || !o.from.empty() || !o.to.empty())
         throw InputError("--map/--scen: give either SCENARIO --from --to, or --map --scen, not both");
+      if (!o.out.empty()) throw InputError("--out: the figure is drawn for a scenario's paths, not in the Moving AI mode");
       exit_code = plan_movingai(o.map, o.scen, o.json);
       return;
     }
     if (o.scenario.empty()) throw InputError("SCENARIO: missing (or use --map FILE.map --scen FILE.scen)");
-    if (o.from.empty()) throw InputError("--from: missing (the start point X,Y[,Z])");
     if (o.to.empty()) throw InputError("--to: missing (the goal point X,Y[,Z])");
-    exit_code = plan_on_scenario(o.scenario, o.from, o.to, o.json);
+    exit_code = plan_on_scenario(o.scenario, o.from, o.to, o.json, o.out);
   });
 }
 

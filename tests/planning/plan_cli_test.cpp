@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -95,9 +98,76 @@ TEST(PlanCli, ScenarioModeBadInputExitsTwo) {
   EXPECT_EQ(run("plan " + fig6 + " --from 1,3 --to 25,30").status, 2);       // in an obstacle
   EXPECT_EQ(run("plan " + fig6 + " --from 1,3,1 --to 5,5").status, 2);       // 3 numbers for 2-D
   EXPECT_EQ(run("plan " + fig6 + " --from 1,nan --to 5,5").status, 2);
-  EXPECT_EQ(run("plan " + fig6 + " --to 5,5").status, 2);
+  EXPECT_EQ(run("plan " + fig6 + " --from 5,5").status, 2);                 // no goal
   EXPECT_EQ(run("plan /nonexistent.yaml --from 1,1 --to 2,2").status, 2);
   EXPECT_EQ(run("plan " + fig6 + " --from 1,3 --to 5,5").status, 0);
+}
+
+// Cells of a JSON path of cell centres (1 m cells from 0).
+std::vector<std::array<int, 2>> path_cells(const nlohmann::json& path) {
+  std::vector<std::array<int, 2>> cells;
+  for (const auto& p : path) cells.push_back({static_cast<int>(std::floor(p[0].get<double>())), static_cast<int>(std::floor(p[1].get<double>()))});
+  return cells;
+}
+
+std::size_t shared_cells(const std::vector<std::array<int, 2>>& a, const std::vector<std::vector<std::array<int, 2>>>& others) {
+  std::size_t n = 0;
+  for (std::size_t k = 1; k < a.size(); ++k)
+    for (const auto& o : others) n += static_cast<std::size_t>(std::count(o.begin(), o.end(), a[k]));
+  return n;
+}
+
+// The paper's Fig. 6: without --from, every vehicle from its start to the goal, each on a shortest path
+// (the test's own Dijkstra), and among shortest paths the ones planned later overlap the earlier ones
+// no more than their plain shortest paths do (ERRATA note 10: a tie-break, never longer).
+TEST(PlanCli, FleetFormIsFig6) {
+  const Scenario scenario = load_scenario(kFig6);
+  const Grid& grid = scenario.grid;
+  const fs::path out = fs::temp_directory_path() / "eventfleet-plan-fig6";
+  fs::remove_all(out);
+  const CliRun r = run("plan " + kFig6.string() + " --to 80.5,90.1 --json --out " + out.string());
+  ASSERT_EQ(r.status, 0);
+  const auto doc = nlohmann::json::parse(r.out);
+  const auto& paths = doc.at("paths");
+  ASSERT_EQ(paths.size(), scenario.vehicles.size());
+  std::vector<std::vector<std::array<int, 2>>> before;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const auto& v = scenario.vehicles[i];
+    EXPECT_EQ(paths[i].at("vehicle"), v.id);
+    const std::array<int, 3> start{static_cast<int>(std::floor(v.start[0])), static_cast<int>(std::floor(v.start[1])), 0};
+    const double expected = test::dijkstra(grid, start)[grid.index(80, 90)];
+    EXPECT_NEAR(paths[i].at("length").get<double>(), expected, 1e-9 * expected) << v.id;
+    const auto cells = path_cells(paths[i].at("path"));
+    ASSERT_FALSE(cells.empty());
+    EXPECT_EQ(cells.front(), (std::array<int, 2>{start[0], start[1]}));
+    EXPECT_EQ(cells.back(), (std::array<int, 2>{80, 90}));
+    EXPECT_EQ(paths[i].at("overlap").get<std::size_t>(), shared_cells(cells, before)) << v.id;
+    // The same vehicle's plain shortest path (no tie-break) overlaps the earlier paths at least as much.
+    const CliRun plain = run("plan " + kFig6.string() + " --from " + std::to_string(v.start[0]) + "," + std::to_string(v.start[1]) +
+                             " --to 80.5,90.1 --json");
+    ASSERT_EQ(plain.status, 0);
+    const auto plain_doc = nlohmann::json::parse(plain.out);
+    EXPECT_NEAR(plain_doc.at("length").get<double>(), expected, 1e-9 * expected);
+    EXPECT_LE(shared_cells(cells, before), shared_cells(path_cells(plain_doc.at("path")), before)) << v.id;
+    before.push_back(cells);
+  }
+  // The figure: PNG (by its signature) and SVG, no temporary files left.
+  for (const char* name : {"plan.png", "plan.svg"}) EXPECT_GT(fs::file_size(out / name), 1000u) << name;
+  std::FILE* png = std::fopen((out / "plan.png").c_str(), "rb");
+  ASSERT_NE(png, nullptr);
+  unsigned char signature[8] = {};
+  EXPECT_EQ(std::fread(signature, 1, 8, png), 8u);
+  std::fclose(png);
+  EXPECT_EQ(signature[1], 'P');
+  EXPECT_EQ(signature[2], 'N');
+  EXPECT_EQ(signature[3], 'G');
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(out)) ++files;
+  EXPECT_EQ(files, 2u);
+  fs::remove_all(out);
+  // --out belongs to the scenario forms.
+  const fs::path map = kData / "maps/dao/arena.map", scen = kData / "scen/dao/arena.map.scen";
+  EXPECT_EQ(run("plan --map " + map.string() + " --scen " + scen.string() + " --out " + out.string()).status, 2);
 }
 
 TEST(PlanCli, UnreachableGoalIsAnOrdinaryResult) {
