@@ -152,15 +152,17 @@ PassConflict pass_conflict(const AvoidanceConfig& c, std::size_t i, std::size_t 
   const double outer = c.pass_range + c.pass_brake_range;
   const double r2 = r.squaredNorm();
   if (r2 >= outer * outer) return out;  // beyond the braking range (no square root for the many far pairs)
-  out.distance = std::sqrt(r2);
   const Vec3 w = ui - uj;  // i's motion relative to j
   const double w2 = w.squaredNorm();
   if (w2 < 1e-6) return out;  // no relative motion: nothing to pass (the barrier still holds)
-  // Closest point of approach of the references moving straight on: the miss vector from i to j.
-  const double tau = r.dot(w) / w2;
+  // Closest point of approach of the references moving straight on: the miss vector from i to j,
+  // |miss|^2 = r2 - (r.w)^2 / w2. The pairs that miss by pass_distance or more (most) are told apart
+  // without a division or a square root.
+  const double rw = r.dot(w);
+  if (r2 * w2 - rw * rw >= c.pass_distance * c.pass_distance * w2) return out;
+  out.distance = std::sqrt(r2);
+  const double tau = rw / w2;
   const Vec3 miss = r - tau * w;
-  const double shortfall = c.pass_distance - miss.norm();
-  if (shortfall <= 0.0) return out;
   // Shift away from where j will be; head-on (miss ~ 0) to the right of the relative motion, seen from
   // above. Both vehicles of a pair get opposite directions (miss, w and the index order all flip).
   const double sign = i < j ? 1.0 : -1.0;
@@ -254,11 +256,21 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
     // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted.
     auto keep = candidates_end;
-    if (found > static_cast<std::size_t>(kMaxConstraints)) {
+    const auto nearer = [](const std::pair<double, std::size_t>& a, const std::pair<double, std::size_t>& b) {
+      return (a.first < b.first) | ((a.first == b.first) & (a.second < b.second));
+    };
+    if (found > static_cast<std::size_t>(kMaxConstraints) + 8) {
       keep = candidates_.begin() + kMaxConstraints;
-      std::nth_element(candidates_.begin(), keep - 1, candidates_end, [](const auto& a, const auto& b) {
-        return a.first < b.first || (a.first == b.first && a.second < b.second);
-      });
+      std::nth_element(candidates_.begin(), keep - 1, candidates_end, nearer);
+    } else {
+      // A few too many: drop the farthest, one at a time, by branch-free scans (cheaper than a selection's
+      // unpredictable branches).
+      for (std::size_t size = found; size > static_cast<std::size_t>(kMaxConstraints); --size) {
+        std::size_t farthest = 0;
+        for (std::size_t e = 1; e < size; ++e) farthest = nearer(candidates_[farthest], candidates_[e]) ? e : farthest;
+        candidates_[farthest] = candidates_[size - 1];
+      }
+      keep = candidates_.begin() + static_cast<std::ptrdiff_t>(std::min(found, static_cast<std::size_t>(kMaxConstraints)));
     }
     for (auto it = candidates_.begin(); it != keep; ++it) neighbours_.push_back(it->second);
     neighbour_end_[i] = neighbours_.size();
