@@ -79,15 +79,25 @@ TEST(CoverageKernel, MatchesBruteForceOnRandomInstances) {
   }
 }
 
+// 640 x 640 cells: enough for the kernel to start up to 3 threads (it gives a grid one per 2^17 cells).
 TEST(CoverageKernel, ResultDoesNotDependOnThreads) {
-  Rng rng(11);
-  const Grid grid = unit_grid(2, 300);
-  const auto problem = random_problem(grid, rng, 3, CostKind::squared, 20);
-  const auto p = random_positions(grid, rng, 20);
-  const auto a = CoverageKernel(problem, 1).evaluate(p);
-  const auto b = CoverageKernel(problem, 2).evaluate(p);
-  EXPECT_EQ(a.cost, b.cost);
-  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(a.gradient[i], b.gradient[i]);
+  for (const CostKind kind : {CostKind::squared, CostKind::travel_time}) {
+    Rng rng(11);
+    const Grid grid = unit_grid(2, 640);
+    const auto problem = random_problem(grid, rng, 3, kind, 20);
+    const auto p = random_positions(grid, rng, 20);
+    const auto a = CoverageKernel(problem, 1).evaluate(p);
+    const auto regions = CoverageKernel(problem, 1).regions(p);
+    for (const int threads : {2, 3}) {
+      const auto b = CoverageKernel(problem, threads).evaluate(p);
+      EXPECT_EQ(a.cost, b.cost) << threads;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        EXPECT_EQ(a.gradient[i], b.gradient[i]) << threads;
+        EXPECT_EQ(a.mass[i], b.mass[i]) << threads;
+      }
+      EXPECT_EQ(CoverageKernel(problem, threads).regions(p).owner, regions.owner) << threads;
+    }
+  }
 }
 
 TEST(CoverageKernel, CostAgreesWithNaiveSumToOneInABillion) {

@@ -680,16 +680,29 @@ struct CoverageKernel::Impl {
     std::vector<int> all(n);
     std::iota(all.begin(), all.end(), 0);
     std::vector<TaskResult> results(tasks.size());
+    // Starting a thread costs about 0.1 ms here, a grid of 2^17 cells about 1 ms: smaller grids get
+    // fewer threads (300 x 300 cells ran at 0.26 ms on one thread and 0.5 ms on two).
+    const auto by_size = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1, problem.grid.size() >> 17), 1 << 16));
+    const int nthreads = std::min({threads, static_cast<int>(tasks.size()), by_size});
+    // Guided self-scheduling: each grab takes a contiguous block of the remaining tasks, 1/(2 threads)
+    // of them (at least one), so that a thread walks neighbouring tiles (adjacent in the prefix array)
+    // and the last blocks are small enough to balance. Handing out single tasks in turn interleaves the
+    // threads tile by tile, and cost 30 % more CPU time on 2 threads (bench_coverage).
+    const std::size_t total = tasks.size();
     auto worker = [&](std::atomic<std::size_t>& next) {
       Scratch s;
       s.acc.assign(5 * n, 0.0);
       s.mark.assign(n, 0);
       s.candidates.resize(kMaxDepth);  // never resized during a visit: lists refer to each other
-      for (std::size_t t = next++; t < tasks.size(); t = next++)
-        run_task(static_cast<int>(t), p, all, s, results[t], regions);
+      std::size_t begin = next.load(std::memory_order_relaxed);
+      while (begin < total) {
+        const std::size_t block = std::max<std::size_t>(1, (total - begin) / (2 * static_cast<std::size_t>(nthreads)));
+        if (!next.compare_exchange_weak(begin, begin + block, std::memory_order_relaxed)) continue;  // begin reloaded
+        for (std::size_t t = begin; t < begin + block; ++t) run_task(static_cast<int>(t), p, all, s, results[t], regions);
+        begin = next.load(std::memory_order_relaxed);
+      }
     };
     std::atomic<std::size_t> next{0};
-    const int nthreads = std::min<int>(threads, static_cast<int>(tasks.size()));
     if (nthreads <= 1) {
       worker(next);
     } else {
