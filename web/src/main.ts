@@ -34,6 +34,7 @@ let state: StateMsg | null = null;
 let demandImage: HTMLCanvasElement | null = null;
 let regionImage: HTMLCanvasElement | null = null;
 let regionImageKey = "";
+let regionEdges: number[] = [];  // x0, y0, x1, y1 per boundary segment, in cells
 let level = 1;
 let uavs = 1;
 const pending: { position: number[]; uavs: number; until: number }[] = [];
@@ -99,16 +100,33 @@ function buildRegionImage() {
   const ctx = canvas.getContext("2d")!;
   const image = ctx.createImageData(nx, ny);
   const owners = regions.owners[level - 1];
+  // Boundaries between regions as cell-edge segments in grid units (x right, y up), drawn as lines
+  // over the tint so that the partition reads at a glance without recolouring any cell.
+  const edges: number[] = [];
   if (owners) for (let j = 0; j < ny; ++j) for (let i = 0; i < nx; ++i) {
     const who = owners[i + nx * j];
+    if (i + 1 < nx && owners[i + 1 + nx * j] !== who && who >= 0 && owners[i + 1 + nx * j] >= 0) edges.push(i + 1, j, i + 1, j + 1);
+    if (j + 1 < ny && owners[i + nx * (j + 1)] !== who && who >= 0 && owners[i + nx * (j + 1)] >= 0) edges.push(i, j + 1, i + 1, j + 1);
     if (who < 0) continue;
     const [r, g, b] = hexToRgb(PALETTE[who % PALETTE.length]);
-    // Cells on a region's border are drawn stronger, so that the partition reads at a glance.
-    const edge = (i + 1 < nx && owners[i + 1 + nx * j] !== who) || (j + 1 < ny && owners[i + nx * (j + 1)] !== who);
-    image.data.set([r, g, b, edge ? 230 : 95], 4 * (i + nx * (ny - 1 - j)));
+    image.data.set([r, g, b, 110], 4 * (i + nx * (ny - 1 - j)));
   }
   ctx.putImageData(image, 0, 0);
   regionImage = canvas;
+  regionEdges = edges;
+}
+
+function drawRegionEdges(ctx: CanvasRenderingContext2D, v: ReturnType<typeof view>) {
+  if (!scenario || regionEdges.length === 0) return;
+  const [nx, ny] = scenario.cells;
+  const sx = (v.width * v.scale) / nx, sy = (v.height * v.scale) / ny;
+  ctx.beginPath();
+  for (let k = 0; k < regionEdges.length; k += 4) {
+    ctx.moveTo(v.ox + regionEdges[k] * sx, v.oy + (ny - regionEdges[k + 1]) * sy);
+    ctx.lineTo(v.ox + regionEdges[k + 2] * sx, v.oy + (ny - regionEdges[k + 3]) * sy);
+  }
+  ctx.strokeStyle = "rgba(235,238,245,0.85)"; ctx.lineWidth = 1.5;
+  ctx.stroke();
 }
 
 // Domain <-> canvas: the domain fills the canvas with its aspect kept, y up.
@@ -144,6 +162,7 @@ function draw() {
   if (demandImage) ctx.drawImage(demandImage, v.ox, v.oy, v.width * v.scale, v.height * v.scale);
   buildRegionImage();
   if (regionImage) ctx.drawImage(regionImage, v.ox, v.oy, v.width * v.scale, v.height * v.scale);
+  drawRegionEdges(ctx, v);
   ctx.strokeStyle = "#555"; ctx.lineWidth = 1;
   ctx.strokeRect(v.ox, v.oy, v.width * v.scale, v.height * v.scale);
   ctx.fillStyle = "rgba(70,70,78,0.9)"; ctx.strokeStyle = "#aaa";
@@ -238,7 +257,7 @@ function renderPanel() {
 }
 
 function onScenario(s: ScenarioMsg) {
-  scenario = s; regions = null; regionImage = null; regionImageKey = ""; history = [];
+  scenario = s; regions = null; regionImage = null; regionImageKey = ""; regionEdges = []; history = [];
   buildDemandImage(s);
   const levelSelect = $<HTMLSelectElement>("level");
   levelSelect.innerHTML = "";
