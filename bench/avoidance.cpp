@@ -25,6 +25,8 @@ struct Fleet {
   std::vector<Setpoint> setpoints;
   SafetyFilter filter{AvoidanceConfig{}};
   long step = 0;
+  long filter_calls = 0;
+  long constrained = 0;  // set-points the barrier changed, summed over the filter calls
 
   Fleet() {
     const auto params = vehicle::crazyflie2();
@@ -50,12 +52,21 @@ struct Fleet {
         sp.position = states[i].position;
         if (distance > 1e-6) sp.velocity = offset / distance * std::min(1.0, std::sqrt(2.0 * distance));
       }
-      if (avoidance) filter.filter(states, setpoints);
+      if (avoidance) {
+        filter.filter(states, setpoints);
+        ++filter_calls;
+        constrained += static_cast<long>(filter.constrained());
+      }
     }
     for (int i = 0; i < kFleet; ++i) stacks[i].step(setpoints[i]);
     ++step;
     // Start over every 20 s of simulated time, so that the benchmark keeps timing encounters.
-    if (step == 20000) *this = Fleet();
+    if (step == 20000) {
+      const long calls = filter_calls, held = constrained;
+      *this = Fleet();
+      filter_calls = calls;
+      constrained = held;
+    }
   }
 };
 
@@ -75,6 +86,10 @@ void run(benchmark::State& state, bool avoidance) {
   }
   state.counters["flying"] = flying;
   state.counters["mean_speed"] = speed;
+  // Encounters: how many of the 100 set-points the barrier changed per filter call, on average.
+  if (avoidance)
+    state.counters["constrained"] =
+        fleet.filter_calls > 0 ? static_cast<double>(fleet.constrained) / static_cast<double>(fleet.filter_calls) : 0.0;
 }
 
 // Baseline: the fleet without avoidance.

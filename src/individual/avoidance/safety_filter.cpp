@@ -251,7 +251,20 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   for (const auto& entry : grid_.order()) {
     const std::size_t i = entry.second;
     neighbour_begin_[i] = neighbours_.size();
-    const std::size_t found = grid_.neighbours_by_distance(i, reach, candidates_.data());
+    std::size_t found = grid_.neighbours_by_distance(i, reach, candidates_.data());
+    // In a dense crowd, first halve the squared radius while at least kMaxConstraints stay within it
+    // (branch-free counts and compaction; the nearest kMaxConstraints all lie inside).
+    for (double limit2 = 0.5 * reach * reach; found > static_cast<std::size_t>(kMaxConstraints) + 8; limit2 *= 0.5) {
+      std::size_t inside = 0;
+      for (std::size_t e = 0; e < found; ++e) inside += static_cast<std::size_t>(candidates_[e].first <= limit2);
+      if (inside < static_cast<std::size_t>(kMaxConstraints)) break;
+      std::size_t kept = 0;
+      for (std::size_t e = 0; e < found; ++e) {
+        candidates_[kept] = candidates_[e];
+        kept += static_cast<std::size_t>(candidates_[e].first <= limit2);
+      }
+      found = kept;
+    }
     const auto candidates_end = candidates_.begin() + static_cast<std::ptrdiff_t>(found);
     // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
     // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted.
