@@ -93,6 +93,10 @@ std::size_t binding_constraints(const Vec3& nominal, std::span<const HalfSpace> 
     out[count] = h;
     count += static_cast<std::size_t>(h.normal.dot(nominal) - speed < h.bound + kSatisfied);
   }
+  // Those the nominal violates first: the incremental solve then rarely has to revisit a plane.
+  std::size_t front = 0;
+  for (std::size_t k = 0; k < count; ++k)
+    if (out[k].normal.dot(nominal) < out[k].bound) std::swap(out[front++], out[k]);
   return count;
 }
 
@@ -165,7 +169,7 @@ PassConflict pass_conflict(const AvoidanceConfig& c, std::size_t i, std::size_t 
   const Vec3 miss = r - tau * w;
   // Shift away from where j will be; head-on (miss ~ 0) to the right of the relative motion, seen from
   // above. Both vehicles of a pair get opposite directions (miss, w and the index order all flip).
-  const double sign = i < j ? 1.0 : -1.0;
+  const double sign = 2.0 * static_cast<double>(i < j) - 1.0;
   const Vec3 wh(w.x(), w.y(), 0.0);
   const Vec3 right = wh.norm() > 1e-9 ? Vec3(w.y(), -w.x(), 0.0) / wh.norm() : Vec3(sign, 0.0, 0.0);
   Vec3 base = -miss + 0.1 * c.pass_distance * right;
@@ -280,7 +284,8 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       // unpredictable branches).
       for (std::size_t size = found; size > static_cast<std::size_t>(kMaxConstraints); --size) {
         std::size_t farthest = 0;
-        for (std::size_t e = 1; e < size; ++e) farthest = nearer(candidates_[farthest], candidates_[e]) ? e : farthest;
+        for (std::size_t e = 1; e < size; ++e)
+          farthest += (e - farthest) * static_cast<std::size_t>(nearer(candidates_[farthest], candidates_[e]));
         candidates_[farthest] = candidates_[size - 1];
       }
       keep = candidates_.begin() + static_cast<std::ptrdiff_t>(std::min(found, static_cast<std::size_t>(kMaxConstraints)));
@@ -318,12 +323,8 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
         if (!pc.active) continue;
         pass_.push_back({j, pc});
         const double presence = 1.0 - smoothstep((pc.distance - c.pass_range) / c.pass_brake_range);
-        if (presence > strongest) {
-          second = strongest;
-          strongest = presence;
-        } else {
-          second = std::max(second, presence);
-        }
+        second = std::max(second, std::min(strongest, presence));
+        strongest = std::max(strongest, presence);
       }
       authority_[i] = 1.0 - second;
     }
@@ -344,6 +345,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
 
   std::array<HalfSpace, kMaxConstraints> constraints;
   std::array<std::size_t, kMaxConstraints> constraint_neighbour{};  // the j of constraints[k]
+  std::array<double, kMaxConstraints> constraint_distance{};        // and |p_i - p_j|
   for (std::size_t i = 0; i < n; ++i) {
     const Setpoint& original = references_[i];
     const double scale = speed_scale_[i];
@@ -408,7 +410,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
         away = Vec3(i < j ? -1.0 : 1.0, 0.0, 0.0);
         distance = 0.0;
       } else {
-        away /= distance;
+        away *= 1.0 / distance;
       }
       const double h = distance - safety;  // barrier h_ij = |p_i - p_j| - D_s
       // With every bound <= 0 the origin is feasible, so the projection moves `desired` by at most its
@@ -420,6 +422,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       const double bound = -0.5 * gamma * h + neighbour;
       if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = j;
+      constraint_distance[count] = distance;
       constraints[count++] = {away, bound};
       // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead;
       // 0 beyond right_hand_range or when not closing in). Branch-free: it runs for every constraint.
@@ -443,8 +446,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
         double order = 0.0;
         for (std::size_t k = 0; k < count; ++k) {
           const std::size_t j = constraint_neighbour[k];
-          if (constraints[k].normal.dot(desired) < 0.0 &&
-              (positions_[i] - positions_[j]).norm() < safety + c.margin + 0.1)
+          if (constraints[k].normal.dot(desired) < 0.0 && constraint_distance[k] < safety + c.margin + 0.1)
             order += i < j ? 1.0 : -1.0;
         }
         if (order != 0.0) {
