@@ -82,6 +82,51 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
   }
 }
 
+// A crowd denser than the 16 constraints a vehicle keeps, in 3-D: every command must meet the barrier
+// condition against its 16 nearest neighbours (by distance, ties by index), recomputed here by brute
+// force, which checks the filter's neighbour selection as well as its projection.
+TEST(SafetyFilter, DenseCrowdCommandsMeetTheBarrierConditionAgainstTheSixteenNearest) {
+  Rng rng(5);
+  AvoidanceConfig config;
+  SafetyFilter filter(config);
+  const double gamma = config.barrier_gain, safety = config.separation + config.margin;
+  int selections = 0;  // vehicles with more than 16 others within the filter's reach
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<VehicleState> states;
+    std::vector<Setpoint> setpoints;
+    while (states.size() < 36) {
+      VehicleState s;
+      s.position = Vec3(rng.uniform(0, 2.6), rng.uniform(0, 2.6), rng.uniform(0.5, 1.5));
+      bool ok = true;
+      for (const auto& o : states) ok = ok && (o.position - s.position).norm() >= safety;
+      if (!ok) continue;
+      s.velocity = Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.2, 0.2));
+      Setpoint sp;
+      sp.position = s.position;
+      sp.velocity = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.3, 0.3));
+      states.push_back(s);
+      setpoints.push_back(sp);
+    }
+    filter.filter(states, setpoints);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const Vec3 command = setpoints[i].velocity + config.position_gain * (setpoints[i].position - states[i].position);
+      std::vector<std::pair<double, std::size_t>> others;
+      for (std::size_t j = 0; j < states.size(); ++j)
+        if (j != i) others.emplace_back((states[j].position - states[i].position).squaredNorm(), j);
+      std::sort(others.begin(), others.end());
+      selections += others.size() > 16 && others[16].first <= 2.0 * 2.0;
+      for (std::size_t k = 0; k < 16; ++k) {
+        const std::size_t j = others[k].second;
+        const Vec3 d = states[i].position - states[j].position;
+        const Vec3 n = d.normalized();
+        const double bound = -0.5 * gamma * (d.norm() - safety) + std::min(0.0, n.dot(states[j].velocity));
+        EXPECT_GE(n.dot(command), bound - 1e-6) << "trial " << trial << " vehicle " << i << " neighbour " << j;
+      }
+    }
+  }
+  EXPECT_GT(selections, 100);  // the selection did run
+}
+
 // Stand-in vehicle: PD on the set-point to an acceleration, limited to 3.5 m/s^2 (a 20 degree tilt), with
 // a velocity gain that gives the ~0.2 s velocity response of the firmware cascade (anchors.md).
 struct StandIn {

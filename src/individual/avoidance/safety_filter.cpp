@@ -256,40 +256,48 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     const std::size_t i = entry.second;
     neighbour_begin_[i] = neighbours_.size();
     std::size_t found = grid_.neighbours_by_distance(i, reach, candidates_.data());
-    // In a dense crowd, first halve the squared radius while at least kMaxConstraints stay within it
-    // (branch-free counts and compaction; the nearest kMaxConstraints all lie inside).
-    for (double limit2 = 0.5 * reach * reach; found > static_cast<std::size_t>(kMaxConstraints) + 8; limit2 *= 0.5) {
-      std::size_t inside = 0;
-      for (std::size_t e = 0; e < found; ++e) inside += static_cast<std::size_t>(candidates_[e].first <= limit2);
-      if (inside < static_cast<std::size_t>(kMaxConstraints)) break;
+    // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
+    // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted: the
+    // squared radius that holds at least kMaxConstraints is narrowed by counting (halving, then
+    // bisection; branch-free passes that pipeline, unlike a selection's unpredictable branches), the
+    // candidates beyond it are dropped, and the few left over (equal up to the bisection's resolution)
+    // go one at a time, the farthest first.
+    constexpr auto kKeep = static_cast<std::size_t>(kMaxConstraints);
+    if (found > kKeep) {
+      const auto count_within = [&](double limit2) {
+        std::size_t inside = 0;
+        for (std::size_t e = 0; e < found; ++e) inside += static_cast<std::size_t>(candidates_[e].first <= limit2);
+        return inside;
+      };
+      double hi = reach * reach, lo = 0.0;  // count_within(hi) >= kKeep
+      for (double limit2 = 0.5 * hi; limit2 > 1e-12; limit2 *= 0.5) {
+        if (count_within(limit2) < kKeep) {
+          lo = limit2;
+          break;
+        }
+        hi = limit2;
+      }
+      for (int round = 0; round < 6; ++round) {
+        const double mid = 0.5 * (lo + hi);
+        (count_within(mid) >= kKeep ? hi : lo) = mid;
+      }
       std::size_t kept = 0;
       for (std::size_t e = 0; e < found; ++e) {
         candidates_[kept] = candidates_[e];
-        kept += static_cast<std::size_t>(candidates_[e].first <= limit2);
+        kept += static_cast<std::size_t>(candidates_[e].first <= hi);
       }
       found = kept;
-    }
-    const auto candidates_end = candidates_.begin() + static_cast<std::ptrdiff_t>(found);
-    // A crowd keeps its closest kMaxConstraints (by distance, ties by index: a unique set). Their order
-    // does not matter (the projection is exact, layer 1 sums), so they are selected, not sorted.
-    auto keep = candidates_end;
-    const auto nearer = [](const std::pair<double, std::size_t>& a, const std::pair<double, std::size_t>& b) {
-      return (a.first < b.first) | ((a.first == b.first) & (a.second < b.second));
-    };
-    if (found > static_cast<std::size_t>(kMaxConstraints) + 8) {
-      keep = candidates_.begin() + kMaxConstraints;
-      std::nth_element(candidates_.begin(), keep - 1, candidates_end, nearer);
-    } else {
-      // A few too many: drop the farthest, one at a time, by branch-free scans (cheaper than a selection's
-      // unpredictable branches).
-      for (std::size_t size = found; size > static_cast<std::size_t>(kMaxConstraints); --size) {
+      for (; found > kKeep; --found) {
         std::size_t farthest = 0;
-        for (std::size_t e = 1; e < size; ++e)
-          farthest += (e - farthest) * static_cast<std::size_t>(nearer(candidates_[farthest], candidates_[e]));
-        candidates_[farthest] = candidates_[size - 1];
+        for (std::size_t e = 1; e < found; ++e) {
+          const auto& a = candidates_[farthest];
+          const auto& b = candidates_[e];
+          if (a.first < b.first || (a.first == b.first && a.second < b.second)) farthest = e;
+        }
+        candidates_[farthest] = candidates_[found - 1];
       }
-      keep = candidates_.begin() + static_cast<std::ptrdiff_t>(std::min(found, static_cast<std::size_t>(kMaxConstraints)));
     }
+    const auto keep = candidates_.begin() + static_cast<std::ptrdiff_t>(found);
     for (auto it = candidates_.begin(); it != keep; ++it) neighbours_.push_back(it->second);
     neighbour_end_[i] = neighbours_.size();
   }
