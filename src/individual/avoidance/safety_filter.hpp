@@ -81,7 +81,8 @@ struct PassConflict {
 };
 
 // The barrier layer's per-vehicle problem, min |v - nominal|^2 subject to normals[k] . v >= bounds[k]
-// (unit normals, at most 16 constraints): exact active-set solution, Hildreth's method where that gives up.
+// (unit normals, at most 16 constraints): exact, by the incremental (Seidel) method; Hildreth's method where
+// the constraints cannot all hold.
 // Exposed so that tests can check it against an independent solver.
 Vec3 project_velocity(const Vec3& nominal, std::span<const Vec3> normals, std::span<const double> bounds);
 }  // namespace detail
