@@ -186,6 +186,7 @@ struct Mission::Impl {
   // Scratch.
   std::vector<VehicleState> states;
   std::vector<Setpoint> setpoints;
+  std::vector<std::uint8_t> passive;  // per flying UAV: landing (ignores its set-point)
   std::vector<std::size_t> flying;
 
   Impl(const Scenario& scenario, const MissionOptions& opts)
@@ -537,14 +538,17 @@ struct Mission::Impl {
       if (uavs[i].airborne()) flying.push_back(i);
     states.resize(flying.size());
     setpoints.resize(flying.size());
+    passive.resize(flying.size());
     auto t0 = Clock::now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       states[k] = uavs[flying[k]].state();
       setpoints[k] = uavs[flying[k]].control();
+      // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
+      passive[k] = uavs[flying[k]].landing_or_landed() ? 1 : 0;
     }
     times.following += seconds_since(t0);
     t0 = Clock::now();
-    filter.filter(states, setpoints);
+    filter.filter(states, setpoints, passive);
     times.avoidance += seconds_since(t0);
     const double t = now();
     for (std::size_t k = 0; k < flying.size(); ++k) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -79,6 +80,42 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
         EXPECT_EQ(setpoints[i].velocity, original[i].velocity);
       }
     }
+  }
+}
+
+// A passive vehicle (landing: it ignores its set-point) descends onto one that holds its position below
+// it. Marked passive, the one below answers for the whole closing speed, dh/dt >= -gamma h; unmarked (the
+// negative control) it takes only its half and, with the other not doing its share, the pair closes faster
+// than the barrier allows. The passive vehicle's own set-point is left as it was.
+TEST(SafetyFilter, APassiveNeighbourIsAvoidedAlone) {
+  AvoidanceConfig config;
+  config.pass_distance = 0.0;  // the barrier alone
+  const double gamma = config.barrier_gain, safety = config.separation + config.margin;
+  std::vector<VehicleState> states(2);
+  states[0].position = Vec3(0.0, 0.0, 1.0);
+  states[1].position = Vec3(0.0, 0.0, 1.0 + safety + 0.1);
+  states[1].velocity = Vec3(0.0, 0.0, -0.5);  // descending at 0.5 m/s
+  const auto closing_rate = [&](const std::vector<Setpoint>& sp) {
+    const Vec3 command = sp[0].velocity + config.position_gain * (sp[0].position - states[0].position);
+    const Vec3 away = (states[0].position - states[1].position).normalized();
+    return away.dot(command - states[1].velocity);  // dh/dt with the passive vehicle's actual motion
+  };
+  std::vector<Setpoint> hold(2);
+  hold[0].position = states[0].position;
+  hold[1].position = states[1].position + Vec3(0.3, 0.0, 0.0);  // ignored by the vehicle
+  const double h = 0.1;
+  {
+    std::vector<Setpoint> sp = hold;
+    const std::vector<std::uint8_t> passive{0, 1};
+    SafetyFilter(config).filter(states, sp, passive);
+    EXPECT_GE(closing_rate(sp), -gamma * h - 1e-9);
+    EXPECT_EQ(sp[1].position, hold[1].position);
+    EXPECT_EQ(sp[1].velocity, hold[1].velocity);
+  }
+  {
+    std::vector<Setpoint> sp = hold;
+    SafetyFilter(config).filter(states, sp);
+    EXPECT_LT(closing_rate(sp), -gamma * h - 0.1);
   }
 }
 

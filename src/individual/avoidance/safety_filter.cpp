@@ -216,8 +216,11 @@ SafetyFilter::SafetyFilter(AvoidanceConfig config) : config_(config) {
   assert(config_.vertical_share >= 0.0 && config_.vertical_share < 1.0);
 }
 
-void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints) {
+void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints,
+                          std::span<const std::uint8_t> passive) {
   assert(states.size() == setpoints.size());
+  assert(passive.empty() || passive.size() == states.size());
+  const auto is_passive = [&](std::size_t k) { return !passive.empty() && passive[k] != 0; };
   const std::size_t n = states.size();
   modified_ = 0;
   constrained_ = 0;
@@ -242,8 +245,12 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     fastest = std::max(fastest, v.norm());
     farthest_reference = std::max(farthest_reference, (setpoints[i].position - states[i].position).norm());
   }
+  // A passive vehicle's own motion adds to the closing speed that its neighbours answer for.
+  double fastest_passive = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_passive(i)) fastest_passive = std::max(fastest_passive, states[i].velocity.norm());
   // A neighbour farther than this cannot make the barrier bind: gamma h / 2 exceeds any closing speed.
-  double reach = std::max(safety + 2.0 * fastest / gamma, c.right_hand_range);
+  double reach = std::max(safety + (2.0 * fastest + fastest_passive) / gamma, c.right_hand_range);
   // References within the passing ranges, whatever the vehicles' distance from their references.
   if (passing) reach = std::max(reach, c.pass_range + c.pass_brake_range + 2.0 * farthest_reference);
   grid_.build(positions_, reach);
@@ -355,6 +362,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   std::array<std::size_t, kMaxConstraints> constraint_neighbour{};  // the j of constraints[k]
   std::array<double, kMaxConstraints> constraint_distance{};        // and |p_i - p_j|
   for (std::size_t i = 0; i < n; ++i) {
+    if (is_passive(i)) continue;  // it ignores its set-point: nothing to change
     const Setpoint& original = references_[i];
     const double scale = speed_scale_[i];
     Vec3 reference_velocity = original.velocity * scale;
@@ -411,7 +419,8 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     for (std::size_t j : list(i)) {
       Vec3 away = positions_[i] - positions_[j];
       const double distance2 = away.squaredNorm();
-      if (distance2 > binding * binding) continue;
+      const bool alone = is_passive(j);  // i answers for the whole of dh/dt
+      if (!alone && distance2 > binding * binding) continue;
       double distance = std::sqrt(distance2);
       if (distance < 1e-9) {
         // Coincident vehicles: split them along x, the lower index to -x (deterministic, no NaN).
@@ -423,11 +432,12 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       const double h = distance - safety;  // barrier h_ij = |p_i - p_j| - D_s
       // With every bound <= 0 the origin is feasible, so the projection moves `desired` by at most its
       // length: a half-space that holds for every |v| <= 2 |desired| cannot bind.
-      if (0.5 * gamma * h > 2.0 * desired_speed + 1e-9) continue;
+      if (!alone && 0.5 * gamma * h > 2.0 * desired_speed + 1e-9) continue;
       // dh/dt = away . (v_i - v_j) >= -gamma h, shared between the two: i answers for half of it, given
-      // j's measured motion (a neighbour moving out of the way lets a queue move on).
+      // j's measured motion (a neighbour moving out of the way lets a queue move on). Against a passive
+      // j, i answers for all of it, j's motion towards i included.
       const double neighbour = std::min(0.0, away.dot(states[j].velocity));
-      const double bound = -0.5 * gamma * h + neighbour;
+      const double bound = alone ? -gamma * h + away.dot(states[j].velocity) : -0.5 * gamma * h + neighbour;
       if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = j;
       constraint_distance[count] = distance;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -97,7 +98,12 @@ class SafetyFilter {
   // (a small QP per vehicle). states[i] and setpoints[i] are the same vehicle. Set-points are read as
   // references: position the point of the path to track, velocity its motion. Memoryless: the fleet may
   // change between calls.
-  void filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints);
+  //
+  // passive (empty, or one per vehicle): a non-zero entry marks a vehicle that ignores its set-point
+  // (landing, say). Its set-point is left alone, and a vehicle near it answers alone for their distance
+  // against its measured motion (dh/dt >= -gamma h in full, not half of it), since it will not do its share.
+  void filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints,
+              std::span<const std::uint8_t> passive = {});
 
   // How many set-points the last call changed.
   std::size_t modified() const { return modified_; }
