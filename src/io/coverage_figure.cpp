@@ -47,8 +47,7 @@ void write_coverage_figure(const std::filesystem::path& dir, const std::string& 
     canvas.text_px(left + panel / 2.0, top - 8.0, "Z^" + std::to_string(m + 1), 13.0, Anchor::centre);
   }
   std::filesystem::create_directories(dir);
-  canvas.write_png(dir / (stem + ".png"));
-  canvas.write_svg(dir / (stem + ".svg"));
+  canvas.write_png_and_svg(dir / stem);
 }
 
 }  // namespace ef::io

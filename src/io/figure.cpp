@@ -291,6 +291,18 @@ void Canvas::write_png(const std::filesystem::path& file) const {
     throw std::runtime_error("cannot write " + file.string() + ": " + cairo_status_to_string(status));
 }
 
+void Canvas::write_png_and_svg(const std::filesystem::path& stem) const {
+  for (const bool png : {true, false}) {
+    const std::string ext = png ? ".png" : ".svg";
+    const std::filesystem::path final_path = stem.string() + ext, temp = stem.string() + ".tmp" + ext;
+    if (png)
+      write_png(temp);
+    else
+      write_svg(temp);
+    std::filesystem::rename(temp, final_path);
+  }
+}
+
 void Canvas::write_svg(const std::filesystem::path& file) const {
   cairo_surface_t* surface = cairo_svg_surface_create(file.string().c_str(), width_, height_);
   if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {

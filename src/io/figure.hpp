@@ -79,6 +79,9 @@ class Canvas {
   // Write the recorded drawing. Throw std::runtime_error when the file cannot be written.
   void write_png(const std::filesystem::path& file) const;
   void write_svg(const std::filesystem::path& file) const;
+  // STEM.png and STEM.svg, each written to a temporary file beside it and renamed into place, so that
+  // a reader never sees half a figure.
+  void write_png_and_svg(const std::filesystem::path& stem) const;
 
  private:
   using Op = std::function<void(_cairo*)>;

@@ -77,8 +77,7 @@ View view_for(const Grid& grid, double left, double top, double size) {
 void write_snapshot(const std::filesystem::path& stem, const Grid& grid, const MissionSnapshot& snapshot) {
   Canvas canvas(560, 580);
   draw_snapshot(canvas, grid, snapshot, view_for(grid, 50, 40, 480));
-  canvas.write_png(stem.string() + ".png");
-  canvas.write_svg(stem.string() + ".svg");
+  canvas.write_png_and_svg(stem);
 }
 
 void write_snapshot_sheet(const std::filesystem::path& stem, const Grid& grid,
@@ -93,8 +92,7 @@ void write_snapshot_sheet(const std::filesystem::path& stem, const Grid& grid,
     s.caption = fmt::format("({}) {}", static_cast<char>('a' + k % 26), s.caption);
     draw_snapshot(canvas, grid, s, view_for(grid, 50 + (k % columns) * (panel + 60), 40 + (k / columns) * (panel + 70), panel));
   }
-  canvas.write_png(stem.string() + ".png");
-  canvas.write_svg(stem.string() + ".svg");
+  canvas.write_png_and_svg(stem);
 }
 
 std::vector<double> histogram_edges(const std::vector<double>& values, int bins) {
@@ -148,8 +146,7 @@ void write_histogram(const std::filesystem::path& stem, const std::vector<double
   canvas.text_px(v.left, 25, title, 13);
   canvas.text_px(v.left + v.width / 2, v.top + v.height + 38, x_label, 11, Anchor::centre);
   canvas.text_px(10, v.top + v.height / 2, "events", 11);
-  canvas.write_png(stem.string() + ".png");
-  canvas.write_svg(stem.string() + ".svg");
+  canvas.write_png_and_svg(stem);
 }
 
 }  // namespace ef::io

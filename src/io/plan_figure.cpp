@@ -41,15 +41,7 @@ void write_plan_figure(const std::filesystem::path& dir, const Grid& grid, const
                    paths[i].points.empty() ? fmt::format("{}: no path", paths[i].id)
                                            : fmt::format("{}: length {:.4g}", paths[i].id, paths[i].length),
                    12, Anchor::left, palette(static_cast<int>(i)));
-  for (const char* ext : {".png", ".svg"}) {
-    const auto final_path = dir / (std::string("plan") + ext);
-    const auto temp = dir / (std::string("plan.tmp") + ext);
-    if (std::string(ext) == ".png")
-      canvas.write_png(temp);
-    else
-      canvas.write_svg(temp);
-    std::filesystem::rename(temp, final_path);
-  }
+  canvas.write_png_and_svg(dir / "plan");
 }
 
 }  // namespace ef::io

@@ -13,17 +13,6 @@
 
 namespace ef::io {
 
-namespace {
-void write_both(const Canvas& canvas, const std::filesystem::path& dir, const std::string& stem) {
-  for (const char* ext : {".png", ".svg"}) {
-    const auto final_path = dir / (stem + ext);
-    const auto temp = dir / (stem + ".tmp" + ext);
-    if (std::string(ext) == ".png") canvas.write_png(temp); else canvas.write_svg(temp);
-    std::filesystem::rename(temp, final_path);
-  }
-}
-}  // namespace
-
 void write_track_figures(const sim::TrackResult& result, const std::filesystem::path& dir) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto extend = [&](const Vec3& p) {
@@ -47,7 +36,7 @@ void write_track_figures(const sim::TrackResult& result, const std::filesystem::
     }
     canvas.axes_box();
     canvas.text_px(60, 25, "reference (dashed) and flown path, x-y (m)", 14);
-    write_both(canvas, dir, "track_paths");
+    canvas.write_png_and_svg(dir / "track_paths");
   }
   {
     double e_max = 0.01;
@@ -65,7 +54,7 @@ void write_track_figures(const sim::TrackResult& result, const std::filesystem::
     }
     canvas.axes_box();
     canvas.text_px(60, 25, "cross-track error (m) over time (s)", 14);
-    write_both(canvas, dir, "track_cross_track");
+    canvas.write_png_and_svg(dir / "track_cross_track");
   }
 }
 
