@@ -181,3 +181,18 @@ duration: 15
     EXPECT_LT((v.position - v.goal).norm(), sc.vehicle.arrival_radius);  // and they got there
   }
 }
+
+TEST(Mission, ArrivingPairsKeepTheSeparation) {
+  // multi-uav with seed 5: at t = 955 s the two UAVs of a 2-UAV event arrive one behind the other at
+  // slots one separation apart, the leader braking to its stop. The barrier's credit for a neighbour
+  // moving away once outlasted the leader's motion and the pair came to 0.483 m; the credit now shrinks
+  // with how much the neighbour means to slow down.
+  Scenario sc = load_scenario(std::string(EVENTFLEET_SOURCE_DIR) + "/scenarios/multi-uav.yaml");
+  sc.seed = 5;
+  sc.duration = 960.0;
+  sim::Mission mission(sc, {});
+  while (!mission.finished()) mission.advance(10.0);
+  EXPECT_EQ(mission.metrics().separation_violations, 0);
+  EXPECT_GE(mission.metrics().min_separation, sc.vehicle.separation);
+  expect_invariants(mission.metrics());
+}

@@ -436,7 +436,11 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
       // dh/dt = away . (v_i - v_j) >= -gamma h, shared between the two: i answers for half of it, given
       // j's measured motion (a neighbour moving out of the way lets a queue move on). Against a passive
       // j, i answers for all of it, j's motion towards i included.
-      const double neighbour = std::min(0.0, away.dot(states[j].velocity));
+      // The credit shrinks with how much j means to slow down: its commanded speed over its measured
+      // one (a neighbour braking to a stop gives none; one that keeps its speed gives all of it).
+      const double measured_j = states[j].velocity.norm();
+      const double intent = measured_j > 1e-9 ? std::min(1.0, nominal_[j].norm() / measured_j) : 1.0;
+      const double neighbour = std::min(0.0, away.dot(states[j].velocity)) * intent;
       const double bound = alone ? -gamma * h + away.dot(states[j].velocity) : -0.5 * gamma * h + neighbour;
       if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = j;
