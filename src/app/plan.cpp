@@ -57,13 +57,6 @@ nlohmann::json point_json(const Vec3& p, int dims) {
   return a;
 }
 
-// DIR for --out, created if need be; InputError when it cannot be.
-void prepare_out_dir(const std::string& out_dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec || !std::filesystem::is_directory(out_dir)) throw InputError(fmt::format("--out: cannot create directory '{}'", out_dir));
-}
-
 std::vector<std::array<double, 2>> figure_points(const Grid& grid, const std::vector<Cell>& cells) {
   std::vector<std::array<double, 2>> points;
   for (const Cell& c : cells) {
@@ -79,6 +72,7 @@ int plan_on_scenario(const std::string& scenario_file, const std::string& from, 
   const Grid& grid = scenario.grid;
   const int dims = grid.dims();
   if (!out_dir.empty() && dims != 2) throw InputError(fmt::format("--out: the figure needs a 2-D domain (this one is {}-D)", dims));
+  if (!out_dir.empty()) prepare_out_dir(out_dir);
   GridPlanner planner(grid);
   const Cell goal = planner.snap(parse_point(to, dims, "--to"), "--to");
 
@@ -103,7 +97,6 @@ int plan_on_scenario(const std::string& scenario_file, const std::string& from, 
   }
 
   if (!out_dir.empty()) {
-    prepare_out_dir(out_dir);
     std::vector<io::PlannedPathFigure> figure;
     for (const auto& p : planned)
       figure.push_back({p.id, p.result.found ? figure_points(grid, p.result.cells) : std::vector<std::array<double, 2>>{},

@@ -99,6 +99,7 @@ void run(const RunArgs& args) {
     throw InputError(fmt::format("--duration: {} is not a positive number of seconds", *args.duration));
   std::filesystem::path out_dir = args.out;
   if (out_dir.empty() && builtin) out_dir = "out/run";
+  if (!out_dir.empty()) prepare_out_dir(out_dir);  // before the mission runs, not after
 
   sim::MissionOptions options;
   options.policy = parse_policy(args.policy);
@@ -205,7 +206,6 @@ void run(const RunArgs& args) {
   const std::string text = doc.dump(2) + "\n";
 
   if (figures) {
-    std::filesystem::create_directories(out_dir);
     std::ofstream(out_dir / "summary.json") << text;
     {
       std::ofstream csv(out_dir / "trajectory.csv");

@@ -41,12 +41,7 @@ void add_track_command(CLI::App& root, int& exit_code) {
   sub->add_option("--out", out_dir, "write figures, trajectory.csv and reference.csv here");
   sub->callback([&exit_code] {
     const Scenario scenario = load_scenario(scenario_file);
-    if (!out_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(out_dir, ec);
-      if (ec || !std::filesystem::is_directory(out_dir))
-        throw InputError(fmt::format("--out: cannot create directory '{}'", out_dir));
-    }
+    if (!out_dir.empty()) prepare_out_dir(out_dir);
     const sim::TrackResult result = sim::simulate_track(scenario);
     nlohmann::json doc;
     doc["vehicles"] = nlohmann::json::array();

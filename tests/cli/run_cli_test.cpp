@@ -90,3 +90,16 @@ TEST(RunCommand, BadInputExitsTwo) {
   run_command("--policy nonsense", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
+
+// An --out folder that cannot be made is bad input: exit 2 with the reason, before any simulation,
+// and nothing on stdout.
+TEST(RunCommand, UncreatableOutFolderExitsTwoBeforeRunning) {
+  const auto file = std::filesystem::temp_directory_path() / "eventfleet_run_not_a_folder";
+  std::ofstream(file) << "x";
+  int status = 0;
+  const auto out = run_command("--quiet --json --out " + (file / "sub").string(), status);
+  std::filesystem::remove(file);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_TRUE(out.empty()) << out;
+}
