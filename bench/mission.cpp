@@ -13,7 +13,7 @@
 #include "group/coverage/optimiser.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "sim/mission.hpp"
-#include "sim/recoverage.hpp"
+#include "group/coverage/coarsen.hpp"
 #include "vehicle/quadcopter_params.hpp"
 
 namespace {
@@ -95,13 +95,13 @@ void BM_DynamicsOnly100(benchmark::State& state) {
 }
 BENCHMARK(BM_DynamicsOnly100);
 
-// Re-coverage after one UAV leaves, on the coarse grid the mission runs it on (sim/recoverage.hpp,
+// Re-coverage after one UAV leaves, on the coarse grid the mission runs it on (group/coverage/coarsen.hpp,
 // 200 x 200 -> 50 x 50): one warm-started batch of 4 iterations (what the mission runs per group tick)
 // against a cold optimisation from the starts. Counters: the cost reached, relative to the warm start's
 // converged optimum (1 = as good).
 void BM_Recoverage(benchmark::State& state, bool warm) {
   const auto sc = fleet100();
-  auto problem = ef::sim::coarsen(ef::coverage::make_coverage_problem(sc));
+  auto problem = ef::coverage::coarsen(ef::coverage::make_coverage_problem(sc));
   problem.speeds.clear();  // squared cost: speeds unused, and one UAV leaves below
   std::vector<ef::Vec3> starts;
   for (const auto& v : sc.vehicles) starts.push_back(v.start);

@@ -1,7 +1,12 @@
 # One static library per block of the paper's diagrams (Figs. 1 and 4).
-# Sources are globbed so that a new file in a block's folder needs no edit here.
+# Sources are globbed so that a new file in a block's folder needs no edit here. A `dir` ending in `/.`
+# takes that folder's own files only (the Group and Individual Systems, whose modules are subfolders).
 function(ef_library name dir)
-  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(dir MATCHES "/\\.$")
+    file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  else()
+    file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  endif()
   if(srcs)
     add_library(ef_${name} STATIC ${srcs})
     target_include_directories(ef_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -22,12 +27,13 @@ ef_library(following  individual/following  ef_core)
 ef_library(avoidance  individual/avoidance  ef_core)
 ef_library(io         io                    ef_core PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 ef_library(dispatch   group/dispatch        ef_coverage ef_planning ef_core)
-ef_library(sim        sim                   ef_dispatch ef_coverage ef_planning ef_control ef_following
-                                            ef_avoidance ef_vehicle ef_io ef_core)
+ef_library(group      group/.               ef_dispatch ef_coverage ef_core)          # Fig. 1
+ef_library(individual individual/.          ef_planning ef_following ef_control ef_vehicle ef_core)  # Fig. 4
+ef_library(sim        sim                   ef_group ef_individual ef_avoidance ef_io ef_core)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(eventfleet ${app_srcs})
-target_link_libraries(eventfleet PRIVATE ef_sim ef_io ef_dispatch ef_coverage ef_planning ef_control
+target_link_libraries(eventfleet PRIVATE ef_sim ef_group ef_individual ef_io ef_dispatch ef_coverage ef_planning ef_control
                       ef_following ef_avoidance ef_vehicle ef_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(eventfleet PRIVATE EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -15,6 +15,7 @@ namespace ef {
 
 // The measured state of one vehicle (what a motion-capture system plus the IMU would report).
 struct VehicleState {
+  int vehicle = -1;                     // the vehicle's index in the fleet (as in Goal and Assignment)
   double time = 0.0;
   Vec3 position = Vec3::Zero();         // inertial frame, z up (m)
   Vec3 velocity = Vec3::Zero();         // inertial frame (m/s)
@@ -44,6 +45,15 @@ struct Event {
   double time = 0.0;
   Vec3 position = Vec3::Zero();
   int uavs = 1;
+};
+
+// An Individual System's report that its vehicle is at the slot of the event it was sent to (within
+// vehicle.arrival_radius of its goal): the Group System counts it towards the event's m arrivals.
+struct Arrival {
+  int vehicle = -1;
+  int event = -1;
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();  // flight coordinates
 };
 
 // The Event Handling module's decision: which vehicles serve an event, and where each one goes.

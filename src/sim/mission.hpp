@@ -14,18 +14,15 @@
 
 #include "core/scenario.hpp"
 #include "core/vec.hpp"
+#include "group/group_system.hpp"
+#include "sim/metrics.hpp"
 
 namespace ef::sim {
 
-// How the free UAVs are placed between events (cli.md, `run --policy`).
-enum class CoveragePolicy {
-  paper,   // multi-density coverage of the levels the free UAVs can serve
-  lloyd,   // classical one-density coverage of the summed demand
-  static_  // the first coverage positions, never recomputed
-};
-
-enum class VehicleStatus : std::uint8_t { free, assigned, serving, failed };
-const char* to_string(VehicleStatus status);
+// The policy and the vehicle states are the Group System's (src/group/group_system.hpp).
+using group::CoveragePolicy;
+using group::VehicleStatus;
+using group::to_string;
 
 struct VehicleView {
   std::string id;
@@ -61,14 +58,9 @@ struct MissionMetrics {
   double real_time_factor = 0.0;  // simulated seconds per wall second, so far
 };
 
-// The responsibility regions Z^1..Z^M of the free UAVs at their current coverage targets:
-// owner[m-1][cell] is the index (into the mission's vehicle list) of the m-th closest free UAV, or -1
-// (blocked cell, or level m above the number of free UAVs). `version` changes whenever they change.
-struct RegionsView {
-  std::uint64_t version = 0;
-  int levels = 0;
-  std::vector<std::vector<std::int32_t>> owner;
-};
+// The responsibility regions Z^1..Z^M of the free UAVs at their current coverage targets, with vehicle
+// indices into the mission's vehicle list (see group::ResponsibilityRegions).
+using RegionsView = group::ResponsibilityRegions;
 
 struct MissionOptions {
   CoveragePolicy policy = CoveragePolicy::paper;
@@ -80,13 +72,6 @@ struct MissionOptions {
   bool hold_partial = false;
   // Overrides the scenario's duration (simulated seconds), e.g. for a short check of a long scenario.
   std::optional<double> duration;
-};
-
-// One row of trajectory.csv (cli.md, `track`): a vehicle's position at a 50 Hz sample.
-struct TrajectorySample {
-  double time = 0.0;
-  int vehicle = -1;
-  Vec3 position = Vec3::Zero();
 };
 
 // Wall-clock seconds spent per block so far (for the progress line and the benchmark; never part of a

@@ -10,9 +10,12 @@
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "individual/following/path_follower.hpp"
+#include "individual/individual_system.hpp"
 #include "vehicle/quadcopter_params.hpp"
 
 namespace ef::sim {
+
+namespace avoidance = ::ef;  // until the avoidance block has its namespace
 
 TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options) {
   if (scenario.paths.empty()) throw InputError(scenario.source + ": paths: `track` needs at least one path");
@@ -21,20 +24,19 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
     if (!seen.insert(path.vehicle).second)
       throw InputError(scenario.source + ": paths: vehicle '" + path.vehicle + "' has two paths");
 
-  const auto params = vehicle::model_by_name(scenario.vehicle.model, scenario.vehicle.layout);
-  const control::ControlGains gains = control::default_gains();
-  const FollowerConfig follow = follower_config(scenario.vehicle);
-  AvoidanceConfig avoid = avoidance_config(scenario.vehicle);
+  const individual::IndividualConfig config = individual::individual_config(scenario.vehicle);
+  const control::ControlGains& gains = config.gains;
+  avoidance::AvoidanceConfig avoid = avoidance::avoidance_config(scenario.vehicle);
   // The position loop is a PD to acceleration: a = kp (p_sp - p) + kd (v_sp - v), i.e. it steers the
   // velocity towards v_sp + (kp / kd)(p_sp - p) with time constant 1 / kd.
   avoid.position_gain = gains.position.horizontal.kp / gains.position.horizontal.kd;
-  SafetyFilter filter(avoid);
+  avoidance::SafetyFilter filter(avoid);
 
   const std::size_t n = scenario.paths.size();
   TrackResult result;
   result.min_separation = std::numeric_limits<double>::infinity();
-  std::vector<PathFollower> followers;
-  std::vector<control::FlightStack> stacks;
+  std::vector<individual::IndividualSystem> uavs;
+  uavs.reserve(n);
   double time_limit = options.time_limit;
   double longest = 0.0;
   for (const auto& path : scenario.paths) {
@@ -43,13 +45,12 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
     v.reference = path.polyline;
     v.closed = path.closed;
     result.vehicles.push_back(v);
-    auto waypoints = flight_path(path);
+    auto waypoints = following::flight_path(path);
     double length = 0.0;
     for (std::size_t k = 1; k < waypoints.size(); ++k) length += (waypoints[k] - waypoints[k - 1]).norm();
     longest = std::max(longest, length);
-    stacks.emplace_back(params, gains);
-    stacks.back().reset_hover(waypoints.front(), 0.0, 0.0);
-    followers.emplace_back(std::move(waypoints), follow);
+    uavs.emplace_back(static_cast<int>(uavs.size()), path.vehicle, config, waypoints.front());
+    uavs.back().follow(std::move(waypoints));
   }
   if (time_limit <= 0.0) time_limit = longest / scenario.vehicle.min_speed + 30.0;
 
@@ -60,7 +61,7 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
   const auto limit_steps = static_cast<long>(std::ceil(time_limit / control::FlightStack::step_seconds));
   long step = 0;
   for (;; ++step) {
-    for (std::size_t i = 0; i < n; ++i) states[i] = stacks[i].state();
+    for (std::size_t i = 0; i < n; ++i) states[i] = uavs[i].state();
     // Separation of the flown positions at every 1 ms step (track fleets are small: all pairs).
     double closest = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i)
@@ -68,15 +69,15 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
     result.min_separation = std::min(result.min_separation, closest);
     bool all_done = true;
     for (std::size_t i = 0; i < n; ++i)
-      all_done = all_done && followers[i].finished() &&
-                 (states[i].position - followers[i].end_point()).norm() <= scenario.vehicle.arrival_radius;
+      all_done = all_done && uavs[i].path_finished() &&
+                 (states[i].position - *uavs[i].path_end()).norm() <= scenario.vehicle.arrival_radius;
     if (step % steps_per_sample == 0 || all_done || step >= limit_steps) {
       result.times.push_back(states[0].time);
       std::vector<Vec3> row(n);
       for (std::size_t i = 0; i < n; ++i) {
         row[i] = states[i].position;
         auto& v = result.vehicles[i];
-        const double e = cross_track_error(v.reference, v.closed, row[i]);
+        const double e = following::cross_track_error(v.reference, v.closed, row[i]);
         v.cross_track.push_back(e);
         v.max_cross_track = std::max(v.max_cross_track, e);
         sum_squares[i] += e * e;
@@ -86,17 +87,17 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
     }
     if (all_done || step >= limit_steps) break;
     if (step % control::FlightStack::position_period == 0) {
-      for (std::size_t i = 0; i < n; ++i) setpoints[i] = followers[i].update(states[i]);
+      for (std::size_t i = 0; i < n; ++i) setpoints[i] = uavs[i].control();
       if (options.avoidance) filter.filter(states, setpoints);
     }
-    for (std::size_t i = 0; i < n; ++i) stacks[i].step(setpoints[i]);
+    for (std::size_t i = 0; i < n; ++i) uavs[i].step(setpoints[i]);
   }
   result.duration = static_cast<double>(step) * control::FlightStack::step_seconds;
   for (std::size_t i = 0; i < n; ++i) {
     auto& v = result.vehicles[i];
     v.rms_cross_track = std::sqrt(sum_squares[i] / static_cast<double>(v.cross_track.size()));
-    v.completed = followers[i].finished() &&
-                  (stacks[i].state().position - followers[i].end_point()).norm() <= scenario.vehicle.arrival_radius;
+    v.completed = uavs[i].path_finished() &&
+                  (uavs[i].state().position - *uavs[i].path_end()).norm() <= scenario.vehicle.arrival_radius;
   }
   if (n < 2) result.min_separation = std::numeric_limits<double>::infinity();
   return result;

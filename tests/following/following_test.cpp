@@ -12,7 +12,7 @@
 #include "individual/following/path_follower.hpp"
 #include "individual/following/velocity_profile.hpp"
 
-namespace ef {
+namespace ef::following {
 namespace {
 
 // A random orthonormal frame, so that planar constructions are tested in every orientation.
@@ -234,4 +234,4 @@ TEST(PathFollower, FollowsACircleAndStopsAtTheEnd) {
 }
 
 }  // namespace
-}  // namespace ef
+}  // namespace ef::following

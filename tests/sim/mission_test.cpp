@@ -9,7 +9,7 @@
 #include "group/coverage/coverage_problem.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "sim/mission.hpp"
-#include "sim/recoverage.hpp"
+#include "group/coverage/coarsen.hpp"
 
 using namespace ef;
 
@@ -117,7 +117,7 @@ fleet: {count: 3}
 )";
   const auto sc = parse_scenario(text, "coarse.yaml", ".");
   const auto fine = coverage::make_coverage_problem(sc);
-  const auto coarse = sim::coarsen(fine, 64);
+  const auto coarse = coverage::coarsen(fine, 64);
   // 130 cells: the smallest factor >= ceil(130 / 64) = 3 that divides 130 is 5; 60 cells: 60 / 64 -> 1.
   ASSERT_EQ(coarse.grid.cells()[0], 26);
   ASSERT_EQ(coarse.grid.cells()[1], 60);
@@ -147,7 +147,7 @@ fleet: {count: 3}
     }
   }
   // A grid already small enough comes back unchanged.
-  const auto same = sim::coarsen(coarse, 64);
+  const auto same = coverage::coarsen(coarse, 64);
   EXPECT_EQ(same.grid.cells(), coarse.grid.cells());
   EXPECT_EQ(same.density, coarse.density);
 }

@@ -7,7 +7,7 @@
 #include <limits>
 #include <utility>
 
-namespace ef {
+namespace ef::following {
 
 namespace {
 constexpr double kDuplicate = 1e-9;  // points closer than this are one point
@@ -150,4 +150,4 @@ Setpoint PathFollower::update(const VehicleState& state) {
   return sp;
 }
 
-}  // namespace ef
+}  // namespace ef::following

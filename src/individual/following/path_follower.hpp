@@ -13,7 +13,7 @@
 #include "core/vec.hpp"
 #include "individual/following/velocity_profile.hpp"
 
-namespace ef {
+namespace ef::following {
 
 struct FollowerConfig {
   ProfileConfig profile;
@@ -72,4 +72,4 @@ class PathFollower {
   double last_speed_ = 0.0;
 };
 
-}  // namespace ef
+}  // namespace ef::following

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-namespace ef {
+namespace ef::following {
 
 namespace {
 // Below this |ab x ac| relative to the side lengths, the points are treated as collinear.
@@ -44,4 +44,4 @@ double velocity_profile(double radius, const ProfileConfig& config) {
          std::max(0.0, (config.max_speed - config.min_speed) - config.curvature_gain * inverse);
 }
 
-}  // namespace ef
+}  // namespace ef::following

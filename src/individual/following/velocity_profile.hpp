@@ -4,7 +4,7 @@
 
 #include "core/vec.hpp"
 
-namespace ef {
+namespace ef::following {
 
 // Speeds (m/s) and the curvature gain c of the profile.
 struct ProfileConfig {
@@ -25,4 +25,4 @@ Vec3 circumcurvature(const Vec3& a, const Vec3& b, const Vec3& c);
 // eq. (7) with ERRATA note 4: v_des(r) = v_min + max(0, (v_max - v_min) - c / r), r = inf on straight lines.
 double velocity_profile(double radius, const ProfileConfig& config);
 
-}  // namespace ef
+}  // namespace ef::following

@@ -4,7 +4,7 @@
 
 #include "group/coverage/coverage_problem.hpp"
 
-namespace ef::sim {
+namespace ef::coverage {
 
 // Cells per dimension of the grid re-coverage runs on (at most).
 inline constexpr int kRecoverageCells = 64;
@@ -13,6 +13,6 @@ inline constexpr int kRecoverageCells = 64;
 // max_cells that divides cells): each coarse cell carries the sum of its fine cells' phi, so every level
 // keeps its total rate, and it is blocked only when all of its fine cells are. Returns `fine` unchanged
 // when no dimension has more than max_cells cells.
-coverage::CoverageProblem coarsen(const coverage::CoverageProblem& fine, int max_cells = kRecoverageCells);
+CoverageProblem coarsen(const CoverageProblem& fine, int max_cells = kRecoverageCells);
 
-}  // namespace ef::sim
+}  // namespace ef::coverage

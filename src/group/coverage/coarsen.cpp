@@ -1,12 +1,12 @@
-// The coarse re-coverage problem; see recoverage.hpp.
-#include "sim/recoverage.hpp"
+// The coarse re-coverage problem; see coarsen.hpp.
+#include "group/coverage/coarsen.hpp"
 
 #include <algorithm>
 #include <array>
 
-namespace ef::sim {
+namespace ef::coverage {
 
-coverage::CoverageProblem coarsen(const coverage::CoverageProblem& fine, int max_cells) {
+CoverageProblem coarsen(const CoverageProblem& fine, int max_cells) {
   const Grid& g = fine.grid;
   std::array<int, 3> factor{1, 1, 1}, cells = g.cells();
   bool changed = false;
@@ -18,7 +18,7 @@ coverage::CoverageProblem coarsen(const coverage::CoverageProblem& fine, int max
     changed = changed || factor[k] > 1;
   }
   if (!changed) return fine;
-  coverage::CoverageProblem out;
+  CoverageProblem out;
   out.grid = Grid(g.dims(), g.lo(), g.hi(), cells);
   out.cost = fine.cost;
   out.speeds = fine.speeds;
@@ -35,4 +35,4 @@ coverage::CoverageProblem coarsen(const coverage::CoverageProblem& fine, int max
   return out;
 }
 
-}  // namespace ef::sim
+}  // namespace ef::coverage

@@ -1,0 +1,475 @@
+// The Group System; see group_system.hpp. Coverage (the initial optimisation and the warm-started
+// re-coverage batches, target separation and assignment) and Event Handling (the queue and the slots,
+// in dispatch/) meet here, with the event and vehicle state machine that ties them together.
+#include "group/group_system.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "core/frame.hpp"
+#include "group/coverage/coarsen.hpp"
+#include "group/coverage/coverage_cost.hpp"
+#include "group/coverage/coverage_problem.hpp"
+#include "group/coverage/optimiser.hpp"
+#include "group/dispatch/assignment.hpp"
+#include "group/dispatch/event_handling.hpp"
+#include "group/dispatch/slots.hpp"
+#include "group/dispatch/travel_field.hpp"
+
+namespace ef::group {
+
+const char* to_string(VehicleStatus status) {
+  switch (status) {
+    case VehicleStatus::free: return "free";
+    case VehicleStatus::assigned: return "assigned";
+    case VehicleStatus::serving: return "serving";
+    case VehicleStatus::failed: return "failed";
+  }
+  return "free";
+}
+
+namespace {
+
+constexpr int kDescentBatch = 4;  // coverage iterations per tick, so re-coverage never stalls the clock
+constexpr int kMaxBatches = 4;    // then the targets are final until the free set changes again
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// What the Group System keeps of each vehicle beyond its public record.
+struct CoverageState {
+  bool has_raw_target = false;
+  Vec3 raw_target = Vec3::Zero();      // the optimiser's position (warm start), domain coordinates
+  Vec3 initial_target = Vec3::Zero();  // the first coverage position (policy static)
+  std::optional<Goal> sent;            // the last goal sent
+};
+
+}  // namespace
+
+struct GroupSystem::Impl {
+  Scenario sc;
+  GroupOptions options;
+  dispatch::EventHandling handling;
+  std::vector<EventRecord> events;
+  std::vector<VehicleRecord> rec;
+  std::vector<CoverageState> cov;
+  std::vector<Vec3> positions;  // the vehicles' last measured positions (flight coordinates)
+  GroupOutput out;              // what the call in progress sends
+
+  coverage::CoverageProblem full_problem;    // every level, the scenario's cost
+  coverage::CoverageProblem coarse_problem;  // the same on the re-coverage grid (see coarsen)
+  coverage::CoverageProblem lloyd_problem;   // one level: the summed demand (re-coverage grid)
+  std::vector<std::optional<coverage::CoverageProblem>> level_problems;  // paper: levels <= L
+  bool free_changed = true;
+  bool descent_active = false;
+  int descent_batches = 0;
+  std::vector<int> descent_vehicles;
+  std::vector<Vec3> descent_positions;
+  std::uint64_t regions_version = 0;
+  double bound = 0.0;
+  GroupTimes times;
+
+  Impl(const Scenario& scenario, const GroupOptions& opts)
+      : sc(scenario),
+        options(opts),
+        handling(sc.grid, dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
+                                                   opts.hold_partial ? dispatch::QueuePolicy::hold
+                                                                     : dispatch::QueuePolicy::wait}) {
+    rec.resize(sc.vehicles.size());
+    cov.resize(sc.vehicles.size());
+    positions.assign(sc.vehicles.size(), Vec3::Zero());
+    full_problem = coverage::make_coverage_problem(sc);
+    coarse_problem = coverage::coarsen(full_problem, coverage::kRecoverageCells);
+    lloyd_problem = coarse_problem;
+    if (coarse_problem.levels() > 1) {
+      std::vector<double> sum(coarse_problem.grid.size(), 0.0);
+      for (const auto& level : coarse_problem.density)
+        for (std::size_t j = 0; j < sum.size(); ++j) sum[j] += level[j];
+      lloyd_problem.density = {sum};
+    }
+    level_problems.resize(static_cast<std::size_t>(full_problem.levels()) + 1);
+  }
+
+  int active_count() const {
+    int k = 0;
+    for (const auto& r : rec) k += r.status != VehicleStatus::failed ? 1 : 0;
+    return k;
+  }
+
+  void take_positions(const std::vector<VehicleState>& vehicles) {
+    for (std::size_t k = 0; k < vehicles.size(); ++k) {
+      const int v = vehicles[k].vehicle >= 0 ? vehicles[k].vehicle : static_cast<int>(k);
+      if (v < static_cast<int>(positions.size())) positions[static_cast<std::size_t>(v)] = vehicles[k].position;
+    }
+  }
+  Vec3 domain_position(int v) const { return to_domain(sc, positions[static_cast<std::size_t>(v)]); }
+
+  // ---- Coverage ----------------------------------------------------------------------------------
+
+  // The problem the free UAVs solve: paper = the levels they can serve (ERRATA note 9), lloyd = one
+  // density of the summed demand, both with the free UAVs' speeds for travel_time.
+  coverage::CoverageProblem problem_for(const std::vector<int>& free, CoveragePolicy policy) {
+    coverage::CoverageProblem p;
+    if (policy == CoveragePolicy::lloyd) {
+      p = lloyd_problem;
+    } else {
+      const int levels = std::clamp(static_cast<int>(free.size()), 1, std::max(1, full_problem.levels()));
+      auto& cached = level_problems[static_cast<std::size_t>(levels)];
+      if (!cached) cached = coverage::restrict_levels(coarse_problem, levels);
+      p = *cached;
+    }
+    p.speeds.clear();
+    if (p.cost == CostKind::travel_time)
+      for (int v : free) p.speeds.push_back(sc.vehicles[static_cast<std::size_t>(v)].speed);
+    return p;
+  }
+  coverage::CoverageProblem problem_for(const std::vector<int>& free) { return problem_for(free, options.policy); }
+
+  void initial_coverage() {
+    const auto t0 = Clock::now();
+    std::vector<int> all(rec.size());
+    std::iota(all.begin(), all.end(), 0);
+    std::vector<Vec3> starts;
+    for (const auto& v : sc.vehicles) starts.push_back(to_domain(sc, v.start));
+    coverage::OptimiserOptions opt;
+    opt.max_iterations = rec.size() <= 20 ? 300 : 100;
+    opt.starts = rec.size() <= 12 ? 4 : 1;
+    opt.seed = sc.seed;
+    opt.tolerance = 1e-7;
+    // The first coverage positions of the paper's multi-density problem (policy static keeps them).
+    const auto paper = coverage::optimise_coverage(problem_for(all, CoveragePolicy::paper), starts, opt);
+    for (std::size_t i = 0; i < rec.size(); ++i) cov[i].initial_target = paper.positions[i];
+    // The coverage bound: travel-time cost at the optimum, per unit of event rate.
+    // Descended on the re-coverage grid, then evaluated on the scenario's grid.
+    coverage::CoverageProblem travel = coarse_problem;
+    travel.cost = CostKind::travel_time;
+    travel.speeds.assign(rec.size(), sc.vehicle.max_speed);
+    coverage::OptimiserOptions tight = opt;
+    tight.starts = 1;
+    tight.max_iterations = 30;
+    const auto best = coverage::descend_coverage(travel, paper.positions, tight);
+    coverage::CoverageProblem travel_fine = full_problem;
+    travel_fine.cost = CostKind::travel_time;
+    travel_fine.speeds.assign(rec.size(), sc.vehicle.max_speed);
+    const double mass = travel_fine.total_mass();
+    bound = mass > 0.0 ? coverage::coverage_cost(travel_fine, best.positions) / mass : 0.0;
+    times.coverage += seconds_since(t0);
+    if (options.policy == CoveragePolicy::lloyd) {
+      const auto lloyd = coverage::optimise_coverage(problem_for(all), starts, opt);
+      apply_targets(all, lloyd.positions);
+    } else {
+      apply_targets(all, paper.positions);
+    }
+    free_changed = false;
+    descent_active = false;
+  }
+
+  std::vector<int> free_vehicles() const {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < rec.size(); ++i)
+      if (rec[i].status == VehicleStatus::free) out.push_back(static_cast<int>(i));
+    return out;
+  }
+
+  void start_recoverage() {
+    free_changed = false;
+    descent_active = false;
+    const auto free = free_vehicles();
+    if (free.empty()) {
+      ++regions_version;
+      return;
+    }
+    if (options.policy == CoveragePolicy::static_) {
+      std::vector<Vec3> targets;
+      for (int v : free) targets.push_back(cov[static_cast<std::size_t>(v)].initial_target);
+      apply_targets(free, targets, /*reassign=*/false);
+      return;
+    }
+    // Warm start: every UAV that was free keeps its last optimiser position; a newly freed one starts
+    // where it is.
+    descent_vehicles = free;
+    descent_positions.clear();
+    for (int v : free) {
+      const auto& c = cov[static_cast<std::size_t>(v)];
+      descent_positions.push_back(c.has_raw_target ? c.raw_target : domain_position(v));
+    }
+    descent_batches = 0;
+    descent_active = true;
+    continue_recoverage();
+  }
+
+  void continue_recoverage() {
+    const auto t0 = Clock::now();
+    const auto problem = problem_for(descent_vehicles);
+    coverage::OptimiserOptions opt;
+    opt.max_iterations = kDescentBatch;
+    opt.starts = 1;
+    opt.tolerance = 1e-4;
+    const auto result = coverage::descend_coverage(problem, descent_positions, opt);
+    descent_positions = result.positions;
+    ++descent_batches;
+    ++times.recoverage_calls;
+    descent_active = !result.converged && descent_batches < kMaxBatches;
+    const double spent = seconds_since(t0);
+    times.coverage += spent;
+    times.recoverage += spent;
+    apply_targets(descent_vehicles, descent_positions);
+  }
+
+  // Separates the targets (ERRATA note 8), assigns them to the free UAVs so that the longest flight is
+  // as short as possible, and sends the goals that changed.
+  void apply_targets(const std::vector<int>& free, const std::vector<Vec3>& raw, bool reassign = true) {
+    const auto t0 = Clock::now();
+    std::vector<Vec3> fixed;
+    for (std::size_t i = 0; i < rec.size(); ++i)
+      if (rec[i].status == VehicleStatus::assigned || rec[i].status == VehicleStatus::serving)
+        fixed.push_back(to_domain(sc, cov[i].sent->position));
+    const auto targets = dispatch::resolve_separation(raw, fixed, options.target_spacing, sc.grid);
+    std::vector<int> target_of(free.size());
+    std::iota(target_of.begin(), target_of.end(), 0);
+    bool uniform_speed = true;
+    for (const auto& v : sc.vehicles) uniform_speed = uniform_speed && v.speed == sc.vehicles[0].speed;
+    if (reassign && (sc.cost == CostKind::squared || uniform_speed) && free.size() > 1) {
+      const bool open = sc.grid.free_count() == sc.grid.size();
+      std::vector<std::vector<double>> cost(free.size(), std::vector<double>(targets.size()));
+      if (open) {
+        for (std::size_t r = 0; r < free.size(); ++r) {
+          const Vec3 here = domain_position(free[r]);
+          for (std::size_t c = 0; c < targets.size(); ++c) cost[r][c] = (targets[c] - here).norm();
+        }
+      } else {
+        dispatch::TravelField field(sc.grid);
+        std::vector<std::size_t> cells;
+        for (int v : free) cells.push_back(field.nearest_free_cell(domain_position(v)));
+        for (std::size_t c = 0; c < targets.size(); ++c) {
+          const auto& d = field.compute(targets[c]);
+          for (std::size_t r = 0; r < free.size(); ++r) cost[r][c] = d[cells[r]];
+        }
+      }
+      const auto result = dispatch::bottleneck_assignment(cost);
+      if (result.feasible)
+        for (std::size_t c = 0; c < targets.size(); ++c)
+          target_of[static_cast<std::size_t>(result.row_of[c])] = static_cast<int>(c);
+    }
+    times.coverage += seconds_since(t0);
+    for (std::size_t r = 0; r < free.size(); ++r) {
+      const std::size_t v = static_cast<std::size_t>(free[r]);
+      const std::size_t c = static_cast<std::size_t>(target_of[r]);
+      auto& u = rec[v];
+      const bool moved =
+          !u.has_cover_target || (targets[c] - u.cover_target).norm() > 0.5 * sc.vehicle.arrival_radius;
+      cov[v].raw_target = raw[c];
+      cov[v].has_raw_target = true;
+      u.cover_target = targets[c];
+      u.has_cover_target = true;
+      const bool goal_differs = !cov[v].sent || cov[v].sent->kind != Goal::Kind::coverage;
+      if (moved || goal_differs)
+        send_goal(Goal{static_cast<int>(v), to_flight(sc, targets[c]), Goal::Kind::coverage, -1});
+    }
+    // After reassignment the warm start follows the vehicle that now owns each position.
+    if (descent_active || !descent_vehicles.empty()) {
+      descent_vehicles = free;
+      descent_positions.assign(free.size(), Vec3::Zero());
+      for (std::size_t r = 0; r < free.size(); ++r)
+        descent_positions[r] = cov[static_cast<std::size_t>(free[r])].raw_target;
+    }
+    ++regions_version;
+  }
+
+  void send_goal(const Goal& goal) {
+    cov[static_cast<std::size_t>(goal.vehicle)].sent = goal;
+    out.goals.push_back(goal);
+  }
+
+  // ---- Event Handling and the state machine ------------------------------------------------------
+
+  int add_event(Event event) {
+    EventRecord r;
+    event.id = static_cast<int>(events.size());
+    r.event = event;
+    events.push_back(r);
+    EventRecord& e = events.back();
+    if (auto reason = handling.submit(e.event, active_count())) {
+      e.rejected = true;
+      e.done = true;
+      e.reason = *reason;
+    }
+    return e.event.id;
+  }
+
+  void release(std::size_t v) {
+    rec[v].status = VehicleStatus::free;
+    rec[v].event = -1;
+    cov[v].has_raw_target = false;  // it starts its coverage descent where it is
+    rec[v].has_cover_target = false;
+    free_changed = true;
+  }
+
+  bool set_failed(std::size_t v, bool failed) {
+    auto& r = rec[v];
+    if (failed) {
+      if (r.status == VehicleStatus::failed) return false;
+      if (r.event >= 0) {
+        EventRecord& e = events[static_cast<std::size_t>(r.event)];
+        std::erase(e.holders, static_cast<int>(v));
+        std::erase(e.arrived, static_cast<int>(v));
+        if (!e.served && !e.done) handling.reopen(e.event.id, static_cast<int>(v));
+      }
+      r.status = VehicleStatus::failed;
+      r.event = -1;
+      cov[v].has_raw_target = r.has_cover_target = false;
+    } else {
+      if (r.status != VehicleStatus::failed) return false;
+      r.status = VehicleStatus::free;
+    }
+    free_changed = true;
+    return true;
+  }
+
+  void report(const Arrival& a) {
+    if (a.vehicle < 0 || a.vehicle >= static_cast<int>(rec.size())) return;
+    auto& r = rec[static_cast<std::size_t>(a.vehicle)];
+    if (r.status != VehicleStatus::assigned || r.event != a.event) return;
+    r.status = VehicleStatus::serving;
+    EventRecord& e = events[static_cast<std::size_t>(r.event)];
+    e.arrived.push_back(a.vehicle);
+    if (!e.served && static_cast<int>(e.arrived.size()) >= e.event.uavs) {
+      e.served = true;
+      e.served_at = a.time;
+      e.waiting_time = a.time - e.event.time;
+    }
+  }
+
+  void tick(const GroupInput& in) {
+    take_positions(in.vehicles);
+    for (const Arrival& a : in.arrivals) report(a);
+    const double t = in.time;
+    for (auto& e : events) {
+      if (!e.served || e.done || t < e.served_at + sc.service_time) continue;
+      e.done = true;
+      for (int v : e.holders) release(static_cast<std::size_t>(v));
+    }
+    // Event Handling.
+    const auto t0 = Clock::now();
+    dispatch::FleetStatus fleet;
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      fleet.positions.push_back(domain_position(static_cast<int>(i)));
+      fleet.free.push_back(rec[i].status == VehicleStatus::free);
+      fleet.active.push_back(rec[i].status != VehicleStatus::failed);
+    }
+    auto outcome = handling.dispatch(fleet);
+    times.dispatch += seconds_since(t0);
+    for (const auto& [id, reason] : outcome.rejected) {
+      EventRecord& e = events[static_cast<std::size_t>(id)];
+      e.rejected = true;
+      e.done = true;
+      e.reason = reason;
+      for (int v : e.holders) release(static_cast<std::size_t>(v));
+      e.holders.clear();
+    }
+    for (const Assignment& a : outcome.assignments) {
+      EventRecord& e = events[static_cast<std::size_t>(a.event)];
+      for (std::size_t k = 0; k < a.vehicles.size(); ++k) {
+        const std::size_t v = static_cast<std::size_t>(a.vehicles[k]);
+        rec[v].status = VehicleStatus::assigned;
+        rec[v].event = a.event;
+        e.holders.push_back(a.vehicles[k]);
+        e.ever.push_back(a.vehicles[k]);
+        send_goal(Goal{a.vehicles[k], to_flight(sc, a.slots[k]), Goal::Kind::event, a.event});
+      }
+      out.assignments.push_back(a);
+      free_changed = true;
+    }
+    if (free_changed)
+      start_recoverage();
+    else if (descent_active)
+      continue_recoverage();
+  }
+
+  GroupOutput take_output() {
+    GroupOutput o = std::move(out);
+    out = {};
+    return o;
+  }
+};
+
+GroupSystem::GroupSystem(const Scenario& scenario, const GroupOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, options)) {}
+GroupSystem::~GroupSystem() = default;
+
+GroupOutput GroupSystem::start(const std::vector<VehicleState>& vehicles) {
+  impl_->take_positions(vehicles);
+  impl_->initial_coverage();
+  return impl_->take_output();
+}
+
+std::optional<std::string> GroupSystem::check(const Event& event) const {
+  return impl_->handling.check(event, impl_->active_count());
+}
+int GroupSystem::add_event(Event event) { return impl_->add_event(std::move(event)); }
+bool GroupSystem::set_failed(int vehicle, bool failed) {
+  if (vehicle < 0 || vehicle >= static_cast<int>(impl_->rec.size())) return false;
+  return impl_->set_failed(static_cast<std::size_t>(vehicle), failed);
+}
+void GroupSystem::report(const Arrival& arrival) { impl_->report(arrival); }
+GroupOutput GroupSystem::tick(const GroupInput& input) {
+  impl_->tick(input);
+  return impl_->take_output();
+}
+
+void GroupSystem::close_open_events(const std::string& reason) {
+  for (auto& e : impl_->events) {
+    if (e.done || e.served) continue;
+    e.done = true;
+    e.reason = reason;
+  }
+}
+
+const std::vector<EventRecord>& GroupSystem::events() const { return impl_->events; }
+const std::vector<VehicleRecord>& GroupSystem::vehicles() const { return impl_->rec; }
+std::size_t GroupSystem::queued() const { return impl_->handling.queued(); }
+int GroupSystem::active_count() const { return impl_->active_count(); }
+std::uint64_t GroupSystem::regions_version() const { return impl_->regions_version; }
+bool GroupSystem::recovering() const { return impl_->descent_active; }
+double GroupSystem::coverage_bound() const { return impl_->bound; }
+GroupTimes GroupSystem::times() const { return impl_->times; }
+
+ResponsibilityRegions GroupSystem::regions() const {
+  const Impl& m = *impl_;
+  ResponsibilityRegions view;
+  view.version = m.regions_version;
+  const int full_levels = std::max(1, m.full_problem.levels());
+  view.levels = full_levels;
+  view.owner.assign(static_cast<std::size_t>(full_levels), std::vector<std::int32_t>(m.sc.grid.size(), -1));
+  std::vector<int> free;
+  std::vector<Vec3> targets;
+  for (std::size_t i = 0; i < m.rec.size(); ++i)
+    if (m.rec[i].status == VehicleStatus::free && m.rec[i].has_cover_target) {
+      free.push_back(static_cast<int>(i));
+      targets.push_back(m.rec[i].cover_target);
+    }
+  if (free.empty()) return view;
+  // On the scenario's grid: paper and static use the levels the free UAVs can serve, lloyd the sum.
+  coverage::CoverageProblem problem = m.full_problem;
+  problem.speeds.clear();
+  if (problem.cost == CostKind::travel_time)
+    for (int v : free) problem.speeds.push_back(m.sc.vehicles[static_cast<std::size_t>(v)].speed);
+  if (m.options.policy == CoveragePolicy::lloyd && problem.levels() > 1) {
+    std::vector<double> sum(problem.grid.size(), 0.0);
+    for (const auto& level : problem.density)
+      for (std::size_t j = 0; j < sum.size(); ++j) sum[j] += level[j];
+    problem.density = {sum};
+  }
+  const int levels = std::min(problem.levels(), static_cast<int>(free.size()));
+  problem = coverage::restrict_levels(problem, levels);
+  const auto z = coverage::responsibility_regions(problem, targets);
+  for (int lv = 0; lv < z.levels() && lv < full_levels; ++lv)
+    for (std::size_t c = 0; c < z.owner[static_cast<std::size_t>(lv)].size(); ++c) {
+      const int o = z.owner[static_cast<std::size_t>(lv)][c];
+      view.owner[static_cast<std::size_t>(lv)][c] = o >= 0 ? free[static_cast<std::size_t>(o)] : -1;
+    }
+  return view;
+}
+
+}  // namespace ef::group

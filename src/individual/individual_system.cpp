@@ -1,0 +1,70 @@
+// One UAV's Individual System; see individual_system.hpp.
+#include "individual/individual_system.hpp"
+
+namespace ef::individual {
+
+IndividualConfig individual_config(const VehicleConfig& vehicle) {
+  IndividualConfig c;
+  c.params = vehicle::model_by_name(vehicle.model, vehicle.layout);
+  c.gains = control::default_gains(c.params);
+  c.follower = following::follower_config(vehicle);
+  c.arrival_radius = vehicle.arrival_radius;
+  return c;
+}
+
+IndividualSystem::IndividualSystem(int vehicle, std::string id, const IndividualConfig& config, const Vec3& start)
+    : vehicle_(vehicle), id_(std::move(id)), config_(config), stack_(config_.params, config_.gains) {
+  stack_.reset_hover(start, 0.0, 0.0);
+  hold_.position = start;
+}
+
+bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner) {
+  goal_ = goal;
+  has_goal_ = true;
+  if (!airborne() || stack_.mode() == control::FlightMode::landing) return false;
+  const Vec3 here = state().position;
+  auto path = planner.plan(here, goal.position);
+  if (path.empty()) {
+    follower_.reset();
+    hold_ = Setpoint{};
+    hold_.position = here;
+    return false;
+  }
+  follower_.emplace(std::move(path), config_.follower);
+  return true;
+}
+
+void IndividualSystem::follow(std::vector<Vec3> waypoints) { follower_.emplace(std::move(waypoints), config_.follower); }
+
+Setpoint IndividualSystem::control() {
+  if (follower_) return follower_->update(stack_.state());
+  return hold_;
+}
+
+std::optional<Arrival> IndividualSystem::arrival() const {
+  if (!has_goal_ || goal_.kind != Goal::Kind::event) return std::nullopt;
+  const VehicleState s = state();
+  if ((s.position - goal_.position).norm() > config_.arrival_radius) return std::nullopt;
+  return Arrival{vehicle_, goal_.event, s.time, s.position};
+}
+
+void IndividualSystem::restart(double altitude_z) {
+  Vec3 p = state().position;
+  p[2] = altitude_z;
+  const double t = stack_.time();
+  stack_ = control::FlightStack(config_.params, config_.gains);
+  stack_.reset_hover(p, 0.0, t);
+  follower_.reset();
+  hold_ = Setpoint{};
+  hold_.position = p;
+}
+
+std::vector<Vec3> IndividualSystem::remaining_path() const {
+  std::vector<Vec3> out;
+  if (!follower_ || follower_->finished()) return out;
+  const auto& w = follower_->waypoints();
+  for (std::size_t i = follower_->segment() + 1; i < w.size(); ++i) out.push_back(w[i]);
+  return out;
+}
+
+}  // namespace ef::individual

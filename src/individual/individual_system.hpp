@@ -1,0 +1,85 @@
+// One UAV's Individual System (the paper's Fig. 4): Path Planning -> Control & Avoidance -> UAV. It takes a
+// Goal (the only message the Group System sends it), has it planned, follows the path, and flies the full
+// quadcopter model; it reports its state and its arrival at an event's slot. Collision avoidance needs
+// the neighbours' messages, so whoever wires the fleet applies the safety filter between control() and
+// step(). It holds no scenario and no pointer into any other block.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/messages.hpp"
+#include "individual/control/flight_stack.hpp"
+#include "individual/following/path_follower.hpp"
+#include "individual/planning/path_planner.hpp"
+#include "vehicle/quadcopter_params.hpp"
+
+namespace ef::individual {
+
+struct IndividualConfig {
+  vehicle::QuadcopterParams params;    // the airframe (vehicle.model, vehicle.layout)
+  control::ControlGains gains;         // the PID cascade
+  following::FollowerConfig follower;  // the path follower and its velocity profile
+  double arrival_radius = 0.1;         // vehicle.arrival_radius: at the goal within this distance (m)
+};
+
+// The configuration the scenario's `vehicle:` block gives, with the named model and its gains.
+IndividualConfig individual_config(const VehicleConfig& vehicle);
+
+class IndividualSystem {
+ public:
+  // `vehicle`: the vehicle's index in the fleet (VehicleState::vehicle), `id` its name. The vehicle starts
+  // hovering at `start` (flight coordinates) at time 0.
+  IndividualSystem(int vehicle, std::string id, const IndividualConfig& config, const Vec3& start);
+
+  // A new goal from the Group System: plan and start following. Returns false when no path exists (the
+  // vehicle then holds where it is).
+  bool set_goal(const Goal& goal, planning::PathPlanner& planner);
+  // A given path instead of a goal (the reference paths of `track`): follow it from its first point.
+  void follow(std::vector<Vec3> waypoints);
+  // Path following at the control rate (100 Hz): the set-point for the current state.
+  Setpoint control();
+  // One 1 ms step of the flight stack (controllers + dynamics) with the (filtered) set-point.
+  void step(const Setpoint& setpoint) { stack_.step(setpoint); }
+
+  VehicleState state() const {
+    VehicleState s = stack_.state();
+    s.vehicle = vehicle_;
+    return s;
+  }
+  // The arrival report, while the vehicle is within arrival_radius of an event goal.
+  std::optional<Arrival> arrival() const;
+
+  bool airborne() const { return stack_.mode() != control::FlightMode::landed; }
+  bool landing_or_landed() const { return stack_.mode() == control::FlightMode::landing || !airborne(); }
+  void land() { stack_.land(0.0); follower_.reset(); }
+  // Back in service after a failure is cleared: a fresh take-off, hovering at `altitude_z` above where it
+  // landed.
+  void restart(double altitude_z);
+
+  int vehicle() const { return vehicle_; }
+  const std::string& id() const { return id_; }
+  const Goal& goal() const { return goal_; }
+  bool has_goal() const { return has_goal_; }
+  // The waypoints still to fly.
+  std::vector<Vec3> remaining_path() const;
+  double distance_to_goal() const { return has_goal_ ? (state().position - goal_.position).norm() : 0.0; }
+  // The path being followed: done when its end is reached (within arrival_radius).
+  bool path_finished() const { return follower_ && follower_->finished(); }
+  std::optional<Vec3> path_end() const {
+    return follower_ ? std::optional<Vec3>(follower_->end_point()) : std::nullopt;
+  }
+
+ private:
+  int vehicle_;
+  std::string id_;
+  IndividualConfig config_;
+  control::FlightStack stack_;
+  std::optional<following::PathFollower> follower_;
+  Goal goal_;
+  bool has_goal_ = false;
+  Setpoint hold_;
+};
+
+}  // namespace ef::individual
