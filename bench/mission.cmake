@@ -1,1 +1,1 @@
-ef_bench(mission ef_sim)
+ef_bench(mission ef_sim ef_scenario)

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/optimiser.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "sim/mission.hpp"

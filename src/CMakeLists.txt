@@ -18,7 +18,9 @@ function(ef_library name dir)
   endif()
 endfunction()
 
-ef_library(core       core                  Eigen3::Eigen yaml-cpp fmt::fmt)
+ef_library(core       core                  Eigen3::Eigen fmt::fmt)   # value types: no file format in here
+ef_library(scenario   scenario              ef_core)                  # reading scenario files
+target_link_libraries(ef_scenario PRIVATE yaml-cpp)
 ef_library(coverage   group/coverage        ef_core Threads::Threads)
 ef_library(planning   individual/planning   ef_core)
 ef_library(vehicle    vehicle               ef_core)
@@ -33,7 +35,7 @@ ef_library(sim        sim                   ef_group ef_individual ef_avoidance 
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(eventfleet ${app_srcs})
-target_link_libraries(eventfleet PRIVATE ef_sim ef_group ef_individual ef_io ef_dispatch ef_coverage ef_planning ef_control
+target_link_libraries(eventfleet PRIVATE ef_scenario ef_sim ef_group ef_individual ef_io ef_dispatch ef_coverage ef_planning ef_control
                       ef_following ef_avoidance ef_vehicle ef_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(eventfleet PRIVATE EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

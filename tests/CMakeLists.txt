@@ -7,7 +7,7 @@ function(ef_test block)
     return()
   endif()
   add_executable(test_${block} ${srcs})
-  target_link_libraries(test_${block} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(test_${block} PRIVATE ${ARGN} ef_scenario GTest::gtest GTest::gmock GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   target_compile_definitions(test_${block} PRIVATE
     EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -20,7 +20,7 @@ function(ef_test block)
   add_test(NAME ${block} COMMAND test_${block} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
-ef_test(core       ef_core)
+ef_test(core       ef_core ef_vehicle)
 ef_test(coverage   ef_coverage ef_core)
 ef_test(planning   ef_planning ef_core)
 ef_test(vehicle    ef_vehicle ef_core)

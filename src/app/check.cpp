@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 
 namespace ef::app {
 

@@ -11,7 +11,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/coverage_cost.hpp"
 #include "group/coverage/optimiser.hpp"
 #include "io/coverage_figure.hpp"

@@ -15,7 +15,7 @@
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/movingai.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "individual/planning/grid_planner.hpp"
 #include "individual/planning/line_of_sight.hpp"
 #include "io/plan_figure.hpp"

@@ -17,7 +17,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "io/mission_figure.hpp"
 #include "sim/mission.hpp"
 

@@ -11,7 +11,7 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "io/track_figure.hpp"
 #include "sim/tracking.hpp"
 
@@ -67,7 +67,9 @@ void add_track_command(CLI::App& root, int& exit_code) {
         for (const auto& v : result.vehicles)
           for (const auto& p : v.reference) out << fmt::format("{},{:.6f},{:.6f},{:.6f}\n", v.id, p.x(), p.y(), p.z());
       });
-      io::write_track_figures(result, dir);
+      io::TrackFigureData figure{{}, result.times, result.positions};
+      for (const auto& v : result.vehicles) figure.vehicles.push_back({v.id, v.reference, v.closed, v.cross_track, v.max_cross_track});
+      io::write_track_figures(figure, dir);
     }
     if (json) {
       std::cout << doc.dump(2) << "\n";

@@ -20,7 +20,7 @@ std::string strip_cr(std::string line) {
 }
 
 [[noreturn]] void fail(const std::filesystem::path& file, int line, const std::string& reason) {
-  throw InputError(fmt::format("{}:{}: {}", file.string(), line, reason));
+  throw ScenarioError(fmt::format("{}:{}: {}", file.string(), line, reason));
 }
 
 // Half a unit in the last decimal written: "12.41" -> 0.005, "7" -> 0.5.
@@ -39,7 +39,7 @@ double rounding_of(const std::string& text) {
 
 MovingAiMap read_movingai_map(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open map file", file.string()));
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open map file", file.string()));
   MovingAiMap map;
   std::string line;
   int line_no = 0;
@@ -102,7 +102,7 @@ MovingAiMap read_movingai_map(const std::filesystem::path& file) {
 
 std::vector<ScenQuery> read_movingai_scen(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open scenario file", file.string()));
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open scenario file", file.string()));
   std::vector<ScenQuery> queries;
   std::string line;
   int line_no = 0;

@@ -1,5 +1,5 @@
 // The scenario file, version 1 (../shared/spec/scenario.md): the validated, in-memory form.
-// Every command reads a Scenario through load_scenario(); nothing else parses YAML.
+// Every command reads a Scenario through scenario/load_scenario.hpp; nothing else parses YAML.
 #pragma once
 
 #include <cstdint>
@@ -127,12 +127,5 @@ struct Scenario {
   // Index of the vehicle with this id, or -1.
   int vehicle_index(std::string_view id) const;
 };
-
-// Reads and validates a scenario file. Throws InputError ("file:line:col: key.path: reason").
-Scenario load_scenario(const std::filesystem::path& file);
-// The same from text; `display_name` is used in messages and `base_dir` resolves `domain.map`.
-Scenario parse_scenario(std::string_view text, const std::string& display_name,
-                        const std::filesystem::path& base_dir);
-
 
 }  // namespace ef

@@ -13,7 +13,7 @@
 
 namespace ef::io {
 
-void write_track_figures(const sim::TrackResult& result, const std::filesystem::path& dir) {
+void write_track_figures(const TrackFigureData& result, const std::filesystem::path& dir) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   auto extend = [&](const Vec3& p) {
     x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "scenario/load_scenario.hpp"
 #include "server/state_json.hpp"
 
 namespace ef::server {

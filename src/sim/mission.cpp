@@ -245,14 +245,14 @@ int Mission::submit_event(const Vec3& position, int uavs) {
   probe.uavs = uavs;
   probe.time = m.now();
   if (uavs > m.fleet_size())
-    throw InputError(fmt::format("uavs: {} is above the fleet size {}", uavs, m.fleet_size()));
-  if (auto reason = m.group.check(probe)) throw InputError(fmt::format("position: {}", *reason));
+    throw MissionError(fmt::format("uavs: {} is above the fleet size {}", uavs, m.fleet_size()));
+  if (auto reason = m.group.check(probe)) throw MissionError(fmt::format("position: {}", *reason));
   return m.add_event(position, uavs, m.now(), "external");
 }
 
 void Mission::set_failed(int vehicle, bool failed) {
   if (vehicle < 0 || vehicle >= impl_->fleet_size())
-    throw InputError(fmt::format("vehicle: no vehicle with index {}", vehicle));
+    throw MissionError(fmt::format("vehicle: no vehicle with index {}", vehicle));
   impl_->fail(static_cast<std::size_t>(vehicle), failed);
 }
 

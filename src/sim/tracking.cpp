@@ -18,11 +18,11 @@ namespace ef::sim {
 namespace avoidance = ::ef;  // until the avoidance block has its namespace
 
 TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options) {
-  if (scenario.paths.empty()) throw InputError(scenario.source + ": paths: `track` needs at least one path");
+  if (scenario.paths.empty()) throw ScenarioError(scenario.source + ": paths: `track` needs at least one path");
   std::set<std::string> seen;
   for (const auto& path : scenario.paths)
     if (!seen.insert(path.vehicle).second)
-      throw InputError(scenario.source + ": paths: vehicle '" + path.vehicle + "' has two paths");
+      throw ScenarioError(scenario.source + ": paths: vehicle '" + path.vehicle + "' has two paths");
 
   const individual::IndividualConfig config = individual::individual_config(scenario.vehicle);
   const control::ControlGains& gains = config.gains;

@@ -32,7 +32,7 @@ double QuadcopterParams::max_thrust() const { return 4.0 * thrust_coefficient * 
 
 void QuadcopterParams::validate() const {
   auto fail = [this](const char* field, const std::string& why) {
-    throw InputError(fmt::format("vehicle.model '{}': {}: {}", name, field, why));
+    throw ModelError(fmt::format("vehicle.model '{}': {}: {}", name, field, why));
   };
   auto finite = [](double v) { return std::isfinite(v); };
   if (!(finite(mass) && mass > 0)) fail("mass", "must be a positive number of kg");
@@ -93,7 +93,7 @@ QuadcopterParams crazyflie2(RotorLayout layout) {
 
 QuadcopterParams model_by_name(const std::string& name, RotorLayout layout) {
   if (name == "crazyflie2") return crazyflie2(layout);
-  throw InputError(fmt::format("vehicle.model: unknown model '{}' (known: crazyflie2)", name));
+  throw ModelError(fmt::format("vehicle.model: unknown model '{}' (known: crazyflie2)", name));
 }
 
 }  // namespace ef::vehicle

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 
 namespace fs = std::filesystem;
 

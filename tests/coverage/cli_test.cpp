@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/coverage_cost.hpp"
 #include "group/coverage/coverage_problem.hpp"
 

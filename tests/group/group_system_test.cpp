@@ -8,7 +8,7 @@
 #include <numeric>
 
 #include "core/frame.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/dispatch/slots.hpp"
 #include "group/group_system.hpp"
 

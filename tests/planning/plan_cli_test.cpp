@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/movingai.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "reference.hpp"
 
 namespace ef::planning {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/coverage_problem.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "sim/mission.hpp"

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "sim/tracking.hpp"
 
 namespace ef {

@@ -175,29 +175,29 @@ void GridPlanner::check_cell(const Cell& c, std::string_view what) const {
   for (int d = 0; d < 3; ++d) {
     const int limit = d < dims ? grid_.cells()[d] : 1;
     if (c[d] < 0 || c[d] >= limit) {
-      if (dims == 1) throw InputError(fmt::format("{}: cell {} is outside the grid of {} cells", what, cell_text(c, dims), grid_.cells()[0]));
+      if (dims == 1) throw PlanningError(fmt::format("{}: cell {} is outside the grid of {} cells", what, cell_text(c, dims), grid_.cells()[0]));
       if (dims == 2)
-        throw InputError(fmt::format("{}: cell {} is outside the grid of {} x {} cells", what, cell_text(c, dims),
+        throw PlanningError(fmt::format("{}: cell {} is outside the grid of {} x {} cells", what, cell_text(c, dims),
                                      grid_.cells()[0], grid_.cells()[1]));
-      throw InputError(fmt::format("{}: cell {} is outside the grid of {} x {} x {} cells", what, cell_text(c, dims),
+      throw PlanningError(fmt::format("{}: cell {} is outside the grid of {} x {} x {} cells", what, cell_text(c, dims),
                                    grid_.cells()[0], grid_.cells()[1], grid_.cells()[2]));
     }
   }
-  if (!free_[layout_.index(c)]) throw InputError(fmt::format("{}: cell {} is blocked", what, cell_text(c, dims)));
+  if (!free_[layout_.index(c)]) throw PlanningError(fmt::format("{}: cell {} is blocked", what, cell_text(c, dims)));
 }
 
 Cell GridPlanner::snap(const Vec3& p, std::string_view what) const {
   const int dims = grid_.dims();
   for (int d = 0; d < dims; ++d)
-    if (!std::isfinite(p[d])) throw InputError(fmt::format("{}: coordinate {} is not a finite number", what, d + 1));
+    if (!std::isfinite(p[d])) throw PlanningError(fmt::format("{}: coordinate {} is not a finite number", what, d + 1));
   const auto cell = grid_.cell_of(p);
   if (!cell) {
     std::string box;
     for (int d = 0; d < dims; ++d) box += fmt::format("{}[{}, {}]", d ? " x " : "", grid_.lo()[d], grid_.hi()[d]);
-    throw InputError(fmt::format("{}: point {} is outside the domain {}", what, point_text(p, dims), box));
+    throw PlanningError(fmt::format("{}: point {} is outside the domain {}", what, point_text(p, dims), box));
   }
   if (!free_[layout_.index(*cell)])
-    throw InputError(fmt::format("{}: point {} lies in blocked cell {}", what, point_text(p, dims), cell_text(*cell, dims)));
+    throw PlanningError(fmt::format("{}: point {} lies in blocked cell {}", what, point_text(p, dims), cell_text(*cell, dims)));
   return *cell;
 }
 

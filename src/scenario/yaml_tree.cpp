@@ -1,6 +1,6 @@
 // Builds ef::yaml::Node trees from yaml-cpp's event parser. Only the single-document path of the
 // parser is used: yaml-cpp 0.7.0's LoadAll never returns on some tiny inputs (a lone ',').
-#include "core/yaml_tree.hpp"
+#include "scenario/yaml_tree.hpp"
 
 #include <sstream>
 
@@ -61,7 +61,7 @@ class TreeBuilder : public YAML::EventHandler {
   [[noreturn]] void fail(const YAML::Mark& mark, const std::string& reason) const {
     const int line = mark.line >= 0 ? mark.line + 1 : 1;
     const int column = mark.column >= 0 ? mark.column + 1 : 1;
-    throw InputError(fmt::format("{}:{}:{}: {}", name_, line, column, reason));
+    throw ScenarioError(fmt::format("{}:{}:{}: {}", name_, line, column, reason));
   }
 
  private:
@@ -78,7 +78,7 @@ class TreeBuilder : public YAML::EventHandler {
     return node;
   }
   [[noreturn]] void fail_at(const Node& node, const std::string& reason) const {
-    throw InputError(fmt::format("{}:{}:{}: {}", name_, node.line, node.column, reason));
+    throw ScenarioError(fmt::format("{}:{}:{}: {}", name_, node.line, node.column, reason));
   }
   void check_anchor(const YAML::Mark& mark, YAML::anchor_t anchor) const {
     if (anchor != YAML::NullAnchor) fail(mark, "anchors (&name) are not allowed in scenario files");
@@ -130,19 +130,19 @@ class TreeBuilder : public YAML::EventHandler {
 
 Node parse(std::string_view text, const std::string& name) {
   if (text.size() > max_input_bytes)
-    throw InputError(fmt::format("{}: file is {} bytes, over the 1 MiB limit", name, text.size()));
+    throw ScenarioError(fmt::format("{}: file is {} bytes, over the 1 MiB limit", name, text.size()));
   if (text.find('\0') != std::string_view::npos)
-    throw InputError(fmt::format("{}: file contains a NUL byte (not a text file)", name));
+    throw ScenarioError(fmt::format("{}: file contains a NUL byte (not a text file)", name));
   std::istringstream in{std::string(text)};
   TreeBuilder builder(name);
   try {
     YAML::Parser parser(in);
     if (!parser.HandleNextDocument(builder) || !builder.done())
-      throw InputError(fmt::format("{}:1:1: the file holds no YAML document", name));
+      throw ScenarioError(fmt::format("{}:1:1: the file holds no YAML document", name));
     Node root = builder.take();
     TreeBuilder second(name);
     if (parser.HandleNextDocument(second))
-      throw InputError(fmt::format("{}: text after the first YAML document (a second document or a stray token) is not allowed: one scenario per file", name));
+      throw ScenarioError(fmt::format("{}: text after the first YAML document (a second document or a stray token) is not allowed: one scenario per file", name));
     return root;
   } catch (const YAML::Exception& e) {
     builder.fail(e.mark, fmt::format("YAML syntax error: {}", e.msg));
