@@ -31,27 +31,7 @@ struct ResponsibilityRegions {
 
 // The fast evaluator. Built once per problem (it precomputes per-row prefix sums of phi), then
 // evaluated at any number of positions. Holds a reference to `problem`, which must outlive it.
-//
-// Method (squared cost, the row sweep): the grid is cut into tiles (64 x 64 cells in 2-D) and each
-// tile keeps only the UAVs that can rank <= M somewhere in it (those whose nearest distance to the
-// tile does not exceed the M-th smallest farthest distance), and each row of a tile only those that
-// can rank <= M on the row. Along a row, |q - p_a|^2 - |q - p_b|^2 is affine in x, so the ordered
-// top M found exactly at one cell holds up to the first x where an adjacent pair of it, or an
-// outsider against the M-th, changes sign: a run of cells, integrated in O(M) from compensated
-// per-row prefix sums of phi_m, phi_m u per level and phi u^2 over all levels (u = x about the tile's
-// centre): sum phi |c - p|^2 = S2 - 2 u_p S1 + (u_p^2 + e) S0, and eq. (5) likewise. A run stops a
-// rounding margin short of every crossing, so cells at a crossing are decided on their own exactly
-// as the cell-by-cell definition decides them (ties by index).
-// Cost: O(n) per tile + O(C_t) per row + O(C_r M) per run, C_t and C_r the tile's and the row's
-// surviving candidates; the runs number rows + boundary crossings of the ordered order-M diagram,
-// about O(rows + B) for B boundary cells, not O(n cells). Memory: 2 M + 1 doubles per cell, padded
-// to a cache line (8 doubles at M = 3). Each row is planned (its runs) and integrated one row later,
-// so that the one prefix record each run reads has been prefetched a row ahead.
-// travel_time (f_i = x / speed_i) orders are not affine along a row, so it uses a 2^N-ary tree
-// with the same culling per node and evaluates every cell among its leaf's survivors: O(cells C).
-//
-// Sums run in a fixed order (tiles in order, each compensated (Neumaier)), so a result does not
-// depend on the thread count and agrees with a plain cell-by-cell sum to about 1e-12 relative.
+// Method, cost and memory: docs/coverage.md. A result does not depend on the thread count.
 class CoverageKernel {
  public:
   explicit CoverageKernel(const CoverageProblem& problem, int threads = 1);
