@@ -1,25 +1,24 @@
-// The ground station's network side on one port (see web_server.hpp): websocketpp over standalone asio.
+// The ground station's network side on one port (see web_server.hpp): websocketpp over standalone asio,
+// HTTP and the WebSocket connections; what goes out on them is page_broadcast's and foxglove_broadcast's.
 #include "server/web_server.hpp"
 
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
 
-#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <limits>
 #include <cassert>
-#include <cmath>
 #include <fmt/format.h>
 #include <iostream>
 #include <map>
-#include <set>
 
 #include "core/error.hpp"
 #include "server/assets.hpp"
 #include "server/codec.hpp"
-#include "server/foxglove.hpp"
-#include "server/state_json.hpp"
+#include "server/foxglove_broadcast.hpp"
+#include "server/outbox.hpp"
+#include "server/page_broadcast.hpp"
 
 namespace ef::server {
 
@@ -83,8 +82,6 @@ using Handle = websocketpp::connection_hdl;
 using json = nlohmann::json;
 
 constexpr std::size_t kMaxWebSocketMessageBytes = 64 * 1024;
-// The page's own subprotocol; a browser client that names none is treated the same.
-constexpr std::string_view kPageSubprotocol = "eventfleet.v1";
 
 asio::ip::address parse_host(const std::string& host) {
   if (host == "localhost") return asio::ip::make_address("127.0.0.1");
@@ -94,13 +91,11 @@ asio::ip::address parse_host(const std::string& host) {
   return address;
 }
 
+// A WebSocket client speaks one of the two protocols; a browser client that names none gets the page's.
 struct Client {
   bool foxglove = false;
-  std::uint64_t generation = 0;        // the scenario message this client has
-  std::uint64_t regions_version = 0;   // the regions it has
-  bool has_regions = false;
-  std::map<std::uint32_t, std::uint32_t> subscriptions;  // Foxglove: subscription id -> channel id
-  std::set<std::uint32_t> scene_subscriptions_fresh;      // subscriptions that still need the regions
+  PageClient page;
+  FoxgloveClient fox;
 };
 
 }  // namespace
@@ -114,12 +109,8 @@ struct WebServer::Impl {
   std::map<Handle, Client, std::owner_less<Handle>> clients;
   std::unique_ptr<asio::steady_timer> timer;
   std::unique_ptr<asio::signal_set> signals;
-  std::uint64_t generation = 0;
-  std::vector<FoxgloveChannel> channels;
-  std::uint32_t next_channel_id = 1;
+  FoxgloveBroadcast foxglove;
   std::uint64_t tick = 0;
-  std::uint64_t regions_version = 0;
-  bool has_regions = false;
   int bound_port = 0;
   std::atomic<std::uint64_t> dropped{0};
 
@@ -206,11 +197,18 @@ struct WebServer::Impl {
     return true;
   }
 
-  void send_text(Handle hdl, const std::string& text) { send(hdl, text, websocketpp::frame::opcode::text); }
   void send(Handle hdl, const std::string& data, websocketpp::frame::opcode::value opcode) {
     websocketpp::lib::error_code ec;
     endpoint.send(hdl, data, opcode, ec);
   }
+  // One client's connection, as the broadcast protocols see it.
+  struct ClientOutbox final : Outbox {
+    Impl& impl;
+    Handle hdl;
+    ClientOutbox(Impl& i, Handle h) : impl(i), hdl(std::move(h)) {}
+    void text(const std::string& data) override { impl.send(hdl, data, websocketpp::frame::opcode::text); }
+    void binary(const std::string& data) override { impl.send(hdl, data, websocketpp::frame::opcode::binary); }
+  };
 
   void on_open(Handle hdl) {
     auto con = endpoint.get_con_from_hdl(hdl);
@@ -220,8 +218,8 @@ struct WebServer::Impl {
     clients.emplace(hdl, client);
     if (client.foxglove) {
       ensure_channels();
-      send_text(hdl, foxglove_server_info(fmt::format("eventfleet-{}", generation)).dump());
-      send_text(hdl, foxglove_advertise(channels).dump());
+      ClientOutbox out(*this, hdl);
+      foxglove.greet(out);
     }
   }
 
@@ -231,45 +229,16 @@ struct WebServer::Impl {
     auto it = clients.find(hdl);
     if (it == clients.end() || !it->second.foxglove) return;  // the page only listens
     if (message->get_opcode() != websocketpp::frame::opcode::text) return;
-    const json request = json::parse(message->get_payload(), nullptr, false);
-    if (!request.is_object() || !request.contains("op") || !request["op"].is_string()) return;
-    const std::string op = request["op"].get<std::string>();
-    Client& client = it->second;
-    if (op == "subscribe" && request.contains("subscriptions") && request["subscriptions"].is_array()) {
-      for (const auto& s : request["subscriptions"]) {
-        if (!s.is_object() || !s.contains("id") || !s.contains("channelId") || !s["id"].is_number_unsigned() ||
-            !s["channelId"].is_number_unsigned())
-          continue;
-        const auto sub = s["id"].get<std::uint32_t>();
-        const auto channel = s["channelId"].get<std::uint32_t>();
-        const bool known = std::any_of(channels.begin(), channels.end(), [&](const auto& c) { return c.id == channel; });
-        if (!known || client.subscriptions.size() >= 4096) continue;
-        client.subscriptions[sub] = channel;
-        client.scene_subscriptions_fresh.insert(sub);
-      }
-    } else if (op == "unsubscribe" && request.contains("subscriptionIds") && request["subscriptionIds"].is_array()) {
-      for (const auto& id : request["subscriptionIds"]) {
-        if (!id.is_number_unsigned()) continue;
-        client.subscriptions.erase(id.get<std::uint32_t>());
-        client.scene_subscriptions_fresh.erase(id.get<std::uint32_t>());
-      }
-    }
+    foxglove.request(it->second.fox, message->get_payload());
   }
 
   // The Foxglove channels follow the loaded scenario: a reset or a load re-advertises them.
   void ensure_channels() {
-    const std::uint64_t current = station.generation();
-    if (current == generation && !channels.empty()) return;
-    const auto old = channels;
-    channels = foxglove_channels(*station.scenario(), next_channel_id);
-    next_channel_id += static_cast<std::uint32_t>(channels.size());
-    generation = current;
+    if (!foxglove.refresh_channels(station)) return;
     for (auto& [hdl, client] : clients) {
       if (!client.foxglove) continue;
-      if (!old.empty()) send_text(hdl, foxglove_unadvertise(old).dump());
-      client.subscriptions.clear();
-      client.scene_subscriptions_fresh.clear();
-      send_text(hdl, foxglove_advertise(channels).dump());
+      ClientOutbox out(*this, hdl);
+      foxglove.readvertise(client.fox, out);
     }
   }
 
@@ -291,64 +260,20 @@ struct WebServer::Impl {
       clients.erase(hdl);
       dropped.fetch_add(1, std::memory_order_relaxed);
     }
-    if (frame.generation != generation) ensure_channels();
+    if (frame.generation != foxglove.generation()) ensure_channels();
     if (clients.empty()) return;
 
-    const bool regions_changed = !has_regions || frame.regions.version != regions_version;
-    regions_version = frame.regions.version;
-    has_regions = true;
-    std::string state_text, regions_text, scenario_text, scene_text, scene_regions_text;
-    const bool scene_tick = tick % std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::lround(options.rate_hz / 2))) == 0;
+    PageTick page(station, frame, *scenario);
+    FoxgloveTick fox = foxglove.begin_tick(frame, *scenario, tick, options.rate_hz);
     for (auto& [hdl, client] : clients) {
       websocketpp::lib::error_code ec;
       auto con = endpoint.get_con_from_hdl(hdl, ec);
       if (ec || con->get_state() != websocketpp::session::state::open) continue;
-      if (!client.foxglove) {
-        if (client.generation != frame.generation) {
-          if (scenario_text.empty()) scenario_text = station.scenario_json().dump();
-          send_text(hdl, scenario_text);
-          client.generation = frame.generation;
-          client.has_regions = false;
-        }
-        if (!client.has_regions || client.regions_version != frame.regions.version) {
-          if (regions_text.empty()) regions_text = regions_json(frame.regions, *scenario).dump();
-          send_text(hdl, regions_text);
-          client.regions_version = frame.regions.version;
-          client.has_regions = true;
-        }
-        if (state_text.empty()) {
-          json state = live_state_json(frame, *scenario);
-          state["log"] = frame.log;
-          state_text = state.dump();
-        }
-        send_text(hdl, state_text);
-        continue;
-      }
-      const std::uint64_t stamp = foxglove_time_ns(frame.time);
-      for (const auto& [sub, channel_id] : client.subscriptions) {
-        const auto channel = std::find_if(channels.begin(), channels.end(), [&](const auto& c) { return c.id == channel_id; });
-        if (channel == channels.end()) continue;
-        switch (channel->kind) {
-          case FoxgloveChannel::Kind::pose:
-            if (channel->vehicle >= 0 && channel->vehicle < static_cast<int>(frame.vehicles.size()))
-              send(hdl, foxglove_message_frame(sub, stamp, foxglove_pose(frame.vehicles[static_cast<std::size_t>(channel->vehicle)], frame.time)),
-                   websocketpp::frame::opcode::binary);
-            break;
-          case FoxgloveChannel::Kind::scene: {
-            const bool fresh = client.scene_subscriptions_fresh.erase(sub) > 0;
-            if (!(scene_tick || fresh || regions_changed)) break;
-            const bool with_regions = fresh || regions_changed;
-            std::string& text = with_regions ? scene_regions_text : scene_text;
-            if (text.empty()) text = foxglove_scene(frame, *scenario, with_regions);
-            send(hdl, foxglove_message_frame(sub, stamp, text), websocketpp::frame::opcode::binary);
-            break;
-          }
-          case FoxgloveChannel::Kind::log:
-            for (const auto& line : frame.log)
-              send(hdl, foxglove_message_frame(sub, stamp, foxglove_log(line, frame.time)), websocketpp::frame::opcode::binary);
-            break;
-        }
-      }
+      ClientOutbox out(*this, hdl);
+      if (client.foxglove)
+        fox.send(client.fox, out);
+      else
+        page.send(client.page, out);
     }
   }
 
