@@ -23,7 +23,7 @@ struct Fleet {
   std::vector<Vec3> goals;
   std::vector<VehicleState> states;
   std::vector<Setpoint> setpoints;
-  SafetyFilter filter{AvoidanceConfig{}};
+  avoidance::SafetyFilter filter{avoidance::AvoidanceConfig{}};
   long step = 0;
   long filter_calls = 0;
   long constrained = 0;  // set-points the barrier changed, summed over the filter calls

@@ -151,7 +151,7 @@ struct Mission::Impl {
   std::vector<UavRecord> rec;
   planning::GridPlanner planner;
   dispatch::EventHandling handling;
-  SafetyFilter filter;
+  avoidance::SafetyFilter filter;
   std::vector<PlannedEvent> future;
   std::size_t next_future = 0;
   std::vector<EventRecord> events;
@@ -196,7 +196,7 @@ struct Mission::Impl {
         handling(sc.grid, dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
                                                    opts.hold_partial ? dispatch::QueuePolicy::hold
                                                                      : dispatch::QueuePolicy::wait}),
-        filter(avoidance_config(sc.vehicle)) {
+        filter(avoidance::avoidance_config(sc.vehicle)) {
     duration = options.duration ? options.duration : sc.duration;
     uavs.reserve(sc.vehicles.size());
     rec.resize(sc.vehicles.size());

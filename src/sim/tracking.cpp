@@ -24,11 +24,11 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
   const auto params = vehicle::model_by_name(scenario.vehicle.model, scenario.vehicle.layout);
   const control::ControlGains gains = control::default_gains();
   const FollowerConfig follow = follower_config(scenario.vehicle);
-  AvoidanceConfig avoid = avoidance_config(scenario.vehicle);
+  avoidance::AvoidanceConfig avoid = avoidance::avoidance_config(scenario.vehicle);
   // The position loop is a PD to acceleration: a = kp (p_sp - p) + kd (v_sp - v), i.e. it steers the
   // velocity towards v_sp + (kp / kd)(p_sp - p) with time constant 1 / kd.
   avoid.position_gain = gains.position.horizontal.kp / gains.position.horizontal.kd;
-  SafetyFilter filter(avoid);
+  avoidance::SafetyFilter filter(avoid);
 
   const std::size_t n = scenario.paths.size();
   TrackResult result;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -13,7 +14,7 @@
 #include "individual/avoidance/neighbour_grid.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 
-namespace ef {
+namespace ef::avoidance {
 namespace {
 
 TEST(NeighbourGrid, SameNeighboursAsBruteForce) {
@@ -35,22 +36,35 @@ TEST(NeighbourGrid, SameNeighboursAsBruteForce) {
   }
 }
 
-// The barrier condition each filtered command must meet, recomputed here from its definition.
+// The barrier condition each filtered command must meet, recomputed here from its definition; and
+// vehicles placed far from all others, whose set-points must pass unchanged.
 TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
   Rng rng(21);
   AvoidanceConfig config;
   SafetyFilter filter(config);
   const double gamma = config.barrier_gain, safety = config.separation + config.margin;
+  // Beyond every interaction range: the barrier's reach at the fastest command here (|v| < 1.5 m/s, so
+  // gamma h / 2 exceeds any closing speed), the right-hand rule's, and the passing layer's (references
+  // within pass_range + pass_brake_range, each at most 0.15 m from its vehicle).
+  const double isolated = std::max({safety + 2.0 * 1.5 / gamma, config.right_hand_range,
+                                    config.pass_range + config.pass_brake_range + 0.3}) + 0.1;
+  int barrier_checked = 0;  // commands the barrier replaced, checked against max_speed
+  int far_checked = 0;      // vehicles beyond every range, checked unchanged
   for (int trial = 0; trial < 50; ++trial) {
     std::vector<VehicleState> states(12);
     std::vector<Setpoint> setpoints(12);
     for (std::size_t i = 0; i < states.size(); ++i) {
-      // Rejection-sample starts at least the safety distance apart (the barrier's safe set).
-      for (;;) {
-        states[i].position = Vec3(rng.uniform(0, 3), rng.uniform(0, 3), 1.0);
-        bool ok = true;
-        for (std::size_t j = 0; j < i; ++j) ok = ok && (states[j].position - states[i].position).norm() >= safety;
-        if (ok) break;
+      // The first 9 in a crowd, the last 3 far from all others (by construction: 10 m apart, 10 m out).
+      if (i >= 9) {
+        states[i].position = Vec3(13.0 + 10.0 * static_cast<double>(i - 9), rng.uniform(0, 3), 1.0);
+      } else {
+        // Rejection-sample starts at least the safety distance apart (the barrier's safe set).
+        for (;;) {
+          states[i].position = Vec3(rng.uniform(0, 3), rng.uniform(0, 3), 1.0);
+          bool ok = true;
+          for (std::size_t j = 0; j < i; ++j) ok = ok && (states[j].position - states[i].position).norm() >= safety;
+          if (ok) break;
+        }
       }
       setpoints[i].position = states[i].position + Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 0.0);
       setpoints[i].velocity = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), 0.0);
@@ -63,7 +77,8 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
       const bool changed = setpoints[i].position != original[i].position || setpoints[i].velocity != original[i].velocity;
       // A command the barrier replaced (position = the vehicle's own) is capped at max_speed.
       if (changed && setpoints[i].position == states[i].position) {
-        EXPECT_LE(command.norm(), config.max_speed + 1e-9);
+        EXPECT_LE(command.norm(), config.max_speed + 1e-9) << "trial " << trial << " vehicle " << i;
+        ++barrier_checked;
       }
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t j = 0; j < states.size(); ++j) {
@@ -71,16 +86,23 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
         const Vec3 d = states[i].position - states[j].position;
         nearest = std::min(nearest, d.norm());
         // Nearest 16 only are constrained; with 12 vehicles that is all of them.
-        EXPECT_GE(d.normalized().dot(command), -0.5 * gamma * (d.norm() - safety) - 1e-6);
+        EXPECT_GE(d.normalized().dot(command), -0.5 * gamma * (d.norm() - safety) - 1e-6)
+            << "trial " << trial << " vehicle " << i << " neighbour " << j;
       }
       // Beyond every interaction range the set-point passes unchanged.
-      const Vec3 nominal = original[i].velocity + config.position_gain * (original[i].position - states[i].position);
-      if (nearest > safety + 2.0 * 1.5 / gamma && nearest > config.right_hand_range && nominal.norm() <= config.max_speed) {
-        EXPECT_EQ(setpoints[i].position, original[i].position);
-        EXPECT_EQ(setpoints[i].velocity, original[i].velocity);
+      if (nearest > isolated) {
+        EXPECT_EQ(setpoints[i].position, original[i].position) << "trial " << trial << " vehicle " << i;
+        EXPECT_EQ(setpoints[i].velocity, original[i].velocity) << "trial " << trial << " vehicle " << i;
+        EXPECT_EQ(setpoints[i].acceleration, original[i].acceleration) << "trial " << trial << " vehicle " << i;
+        ++far_checked;
       }
     }
   }
+  // Both halves ran: commands the barrier replaced, and every isolated vehicle.
+  EXPECT_GT(barrier_checked, 50);
+  EXPECT_EQ(far_checked, 3 * 50);
+  std::printf("[ barrier ] %d replaced commands checked, %d isolated vehicles checked\n", barrier_checked,
+              far_checked);
 }
 
 // A passive vehicle (landing: it ignores its set-point) descends onto one that holds its position below
@@ -266,9 +288,9 @@ TEST_P(AntipodalSwap, KeepsSeparationAndArrivesInTime) {
 INSTANTIATE_TEST_SUITE_P(Fleet, AntipodalSwap, ::testing::Values(2, 4));
 
 }  // namespace
-}  // namespace ef
+}  // namespace ef::avoidance
 
-namespace ef {
+namespace ef::avoidance {
 namespace {
 
 // Two references head-on on the x axis, `gap` apart, each moving towards the other at `speed`.
@@ -354,4 +376,4 @@ TEST(PassingLayer, VelocityFeedForwardIsTheRateOfTheShift) {
 }
 
 }  // namespace
-}  // namespace ef
+}  // namespace ef::avoidance

@@ -1,18 +1,23 @@
 // The barrier layer's velocity projection against an independent solver and the optimality conditions.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/rng.hpp"
-#include "individual/avoidance/safety_filter.hpp"
+#include "individual/avoidance/velocity_projection.hpp"
 
 namespace {
 
-// Reference: Hildreth's dual coordinate ascent run to full convergence (many sweeps).
-ef::Vec3 reference_projection(const ef::Vec3& nominal, const std::vector<ef::Vec3>& normals,
-                              const std::vector<double>& bounds) {
+// Reference: Hildreth's dual coordinate ascent run to full convergence (many sweeps). False if it did not
+// converge (then it is no reference).
+bool reference_projection(const ef::Vec3& nominal, const std::vector<ef::Vec3>& normals,
+                          const std::vector<double>& bounds, ef::Vec3& v) {
   std::vector<double> multiplier(normals.size(), 0.0);
-  ef::Vec3 v = nominal;
+  v = nominal;
   for (int sweep = 0; sweep < 200000; ++sweep) {
     double largest = 0.0;
     for (std::size_t k = 0; k < normals.size(); ++k) {
@@ -21,16 +26,26 @@ ef::Vec3 reference_projection(const ef::Vec3& nominal, const std::vector<ef::Vec
       v += step * normals[k];
       largest = std::max(largest, std::abs(step));
     }
-    if (largest < 1e-14) break;
+    if (largest < 1e-14) return true;
   }
-  return v;
+  return false;
+}
+
+// The problem, to rerun a failure.
+std::string describe(const ef::Vec3& nominal, const std::vector<ef::Vec3>& normals, const std::vector<double>& bounds) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "nominal (" << nominal.transpose() << ")";
+  for (std::size_t k = 0; k < normals.size(); ++k) out << "; n (" << normals[k].transpose() << ") . v >= " << bounds[k];
+  return out.str();
 }
 
 }  // namespace
 
 TEST(Projection, MatchesAConvergedHildrethSolveOnRandomFeasibleProblems) {
   ef::Rng rng(11);
-  int checked = 0;
+  int compared = 0;      // problems with a converged reference, compared
+  int several_bind = 0;  // of those, with two or more constraints binding at the optimum
   for (int trial = 0; trial < 400; ++trial) {
     const std::size_t m = 1 + rng.below(16);  // up to the filter's 16 constraints
     std::vector<ef::Vec3> normals;
@@ -44,27 +59,37 @@ TEST(Projection, MatchesAConvergedHildrethSolveOnRandomFeasibleProblems) {
       bounds.push_back(n.dot(inside) - rng.uniform(0.0, 0.5));
     }
     const ef::Vec3 nominal(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
-    const ef::Vec3 got = ef::detail::project_velocity(nominal, normals, bounds);
-    const ef::Vec3 want = reference_projection(nominal, normals, bounds);
-    for (std::size_t k = 0; k < m; ++k) ASSERT_GE(normals[k].dot(got), bounds[k] - 1e-9) << "trial " << trial;
-    EXPECT_NEAR((got - want).norm(), 0.0, 1e-6) << "trial " << trial << " m = " << m;
+    const ef::Vec3 got = ef::avoidance::detail::project_velocity(nominal, normals, bounds);
+    const std::string problem = describe(nominal, normals, bounds);
+    for (std::size_t k = 0; k < m; ++k)
+      ASSERT_GE(normals[k].dot(got), bounds[k] - 1e-9) << "trial " << trial << ": " << problem;
     // Optimality: no feasible point on the segment towards `inside` is closer to the nominal velocity.
     for (double t = 0.05; t <= 1.0; t += 0.05) {
       const ef::Vec3 other = got + t * (inside - got);
-      EXPECT_GE((other - nominal).norm(), (got - nominal).norm() - 1e-9);
+      EXPECT_GE((other - nominal).norm(), (got - nominal).norm() - 1e-9) << "trial " << trial << ": " << problem;
     }
-    ++checked;
+    ef::Vec3 want;
+    if (!reference_projection(nominal, normals, bounds, want)) continue;
+    EXPECT_NEAR((got - want).norm(), 0.0, 1e-6) << "trial " << trial << ": " << problem;
+    ++compared;
+    int binding = 0;
+    for (std::size_t k = 0; k < m; ++k) binding += std::abs(normals[k].dot(want) - bounds[k]) < 1e-9;
+    several_bind += binding >= 2;
   }
-  EXPECT_EQ(checked, 400);
+  // Nearly every reference converges; the comparison must include the vertices and edges of the feasible
+  // set, where the incremental method recurses.
+  EXPECT_GE(compared, 380);
+  EXPECT_GE(several_bind, 150);
+  std::printf("[ projection ] %d compared, %d with two or more constraints binding\n", compared, several_bind);
 }
 
 TEST(Projection, LeavesASatisfiedNominalAlone) {
   const std::vector<ef::Vec3> normals{ef::Vec3(1, 0, 0), ef::Vec3(0, 1, 0)};
   const std::vector<double> bounds{-1.0, -2.0};
   const ef::Vec3 nominal(0.5, 0.25, 0.1);
-  EXPECT_EQ(ef::detail::project_velocity(nominal, normals, bounds), nominal);
+  EXPECT_EQ(ef::avoidance::detail::project_velocity(nominal, normals, bounds), nominal);
   // One violated constraint: the projection onto its plane, by the closed form.
   const std::vector<double> tight{1.0, -2.0};
-  const ef::Vec3 got = ef::detail::project_velocity(nominal, normals, tight);
+  const ef::Vec3 got = ef::avoidance::detail::project_velocity(nominal, normals, tight);
   EXPECT_NEAR((got - ef::Vec3(1.0, 0.25, 0.1)).norm(), 0.0, 1e-12);
 }

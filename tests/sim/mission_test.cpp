@@ -167,7 +167,7 @@ fleet:
 duration: 15
 )";
   const auto sc = parse_scenario(text, "pair.yaml", ".");
-  const double spacing = std::max(sc.vehicle.separation, avoidance_config(sc.vehicle).pass_range);
+  const double spacing = std::max(sc.vehicle.separation, avoidance::avoidance_config(sc.vehicle).pass_range);
   ASSERT_GT(spacing, sc.vehicle.separation);
   sim::Mission mission(sc, {});
   while (!mission.finished()) mission.advance(1.0);

@@ -1,0 +1,102 @@
+// Layer 2, the barrier, and its deadlock breakers (see barrier.hpp and docs/avoidance.md).
+#include "individual/avoidance/barrier.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "individual/avoidance/velocity_projection.hpp"
+
+namespace ef::avoidance {
+
+Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const std::size_t> list,
+                      const Neighbourhood& fleet, const Vec3& wanted) {
+  const double safety = c.safety_distance();
+  const double gamma = c.barrier_gain;
+  std::array<HalfSpace, kMaxConstraints> constraints;
+  std::array<int, kMaxConstraints> constraint_neighbour{};   // the id of constraints[k]'s neighbour
+  std::array<double, kMaxConstraints> constraint_distance{};  // and |p_i - p_j|
+  std::size_t count = 0;
+  double blocking = 0.0;
+  const double right_hand_angle =
+      c.right_hand_angle <= 0.0 ? 0.0
+      : c.passing()             ? c.pass_right_hand_angle +
+                                      (c.right_hand_angle - c.pass_right_hand_angle) * (1.0 - fleet.authority[i])
+                                : c.right_hand_angle;
+  Vec3 desired = wanted;
+  const double desired_speed = desired.norm();
+  // Beyond this distance 0.5 gamma h > 2 |desired| (below): the pair cannot bind.
+  const double binding = safety + 4.0 * desired_speed / gamma + 1e-6;
+  // Right-hand rule factors (zero where the rule is off).
+  const double wanted_speed = wanted.norm();
+  const bool right_hand = right_hand_angle > 0.0 && wanted_speed > 1e-9 && c.right_hand_range > safety;
+  const double proximity_scale = right_hand ? 1.0 / (c.right_hand_range - safety) : 0.0;
+  const double inverse_speed = right_hand ? 1.0 / wanted_speed : 0.0;
+  const int id = fleet.ids[i];
+  for (const std::size_t j : list) {
+    Vec3 away = fleet.positions[i] - fleet.positions[j];
+    const double distance2 = away.squaredNorm();
+    const bool alone = fleet.is_passive(j);  // i answers for the whole of dh/dt
+    if (!alone && distance2 > binding * binding) continue;
+    double distance = std::sqrt(distance2);
+    if (distance < 1e-9) {
+      // Coincident vehicles: split them along x, the lower id to -x (deterministic, no NaN).
+      away = Vec3(id < fleet.ids[j] ? -1.0 : 1.0, 0.0, 0.0);
+      distance = 0.0;
+    } else {
+      away *= 1.0 / distance;
+    }
+    const double h = distance - safety;  // barrier h_ij = |p_i - p_j| - D_s
+    // With every bound <= 0 the origin is feasible, so the projection moves `desired` by at most its
+    // length: a half-space that holds for every |v| <= 2 |desired| cannot bind.
+    if (!alone && 0.5 * gamma * h > 2.0 * desired_speed + 1e-9) continue;
+    // dh/dt = away . (v_i - v_j) >= -gamma h, shared between the two: i answers for half of it, given
+    // j's measured motion (a neighbour moving out of the way lets a queue move on). Against a passive
+    // j, i answers for all of it, j's motion towards i included.
+    // The credit shrinks with how much j means to slow down: its commanded speed over its measured
+    // one (a neighbour braking to a stop gives none; one that keeps its speed gives all of it).
+    const Vec3& vj = fleet.states[j].velocity;
+    const double measured_j = vj.norm();
+    const double intent = measured_j > 1e-9 ? std::min(1.0, fleet.nominal[j].norm() / measured_j) : 1.0;
+    const double neighbour = std::min(0.0, away.dot(vj)) * intent;
+    const double bound = alone ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
+    if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
+    constraint_neighbour[count] = fleet.ids[j];
+    constraint_distance[count] = distance;
+    constraints[count++] = {away, bound};
+    // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead;
+    // 0 beyond right_hand_range or when not closing in). Branch-free: it runs for every constraint.
+    const double proximity = std::clamp((c.right_hand_range - distance) * proximity_scale, 0.0, 1.0);
+    blocking = std::max(blocking, proximity * std::max(0.0, -away.dot(wanted)) * inverse_speed);
+  }
+  if (blocking > 0.0) {
+    // Turn the wanted velocity to the right (clockwise seen from above, z up).
+    const double angle = -right_hand_angle * blocking;
+    const double cs = std::cos(angle), sn = std::sin(angle);
+    desired = Vec3(cs * desired.x() - sn * desired.y(), sn * desired.x() + cs * desired.y(), desired.z());
+  }
+  const std::span<const HalfSpace> active(constraints.data(), count);
+  Vec3 safe = project_velocity(desired, active);
+  // Vertical way out of a jam: a vehicle that the barrier holds to less than half the progress it wants
+  // climbs or descends, by id order against the neighbours that hold it (the lower id climbs), so that a
+  // symmetric crowd, where every horizontal way is shut, passes over and under itself.
+  const double wanted_speed2 = desired.squaredNorm();
+  if (c.unblock_climb_speed > 0.0 && wanted_speed2 > 1e-4) {
+    const double progress = safe.dot(desired) / wanted_speed2;
+    if (progress < 0.5) {
+      double order = 0.0;
+      for (std::size_t k = 0; k < count; ++k) {
+        if (constraints[k].normal.dot(desired) < 0.0 && constraint_distance[k] < safety + c.margin + 0.1)
+          order += id < constraint_neighbour[k] ? 1.0 : -1.0;
+      }
+      if (order != 0.0) {
+        const double stuck = std::min(1.0, (0.5 - progress) / 0.5);
+        desired.z() += std::copysign(stuck * c.unblock_climb_speed, order);
+        safe = project_velocity(desired, active);
+      }
+    }
+  }
+  return safe;
+}
+
+}  // namespace ef::avoidance
