@@ -1,6 +1,6 @@
-// Fixed-radius neighbour search for a fleet: a uniform grid of cubic cells, stored as a sorted array
-// (cell key, vehicle index) sorted by key, then id, so that building is O(n log n), a query visits 27 cells, and every result
-// comes out in a deterministic order.
+// Fixed-radius neighbour search for a fleet: a uniform grid of cubic cells, stored as an array of (cell
+// key, vehicle index) sorted by key, then id, so that building is O(n log n), a query visits 27 cells,
+// and every result comes out in a deterministic order.
 #pragma once
 
 #include <array>
