@@ -26,8 +26,6 @@
 
 namespace ef::sim {
 
-namespace avoidance = ::ef;  // until the avoidance block has its namespace
-
 namespace {
 
 constexpr int kGroupPeriod = 100;   // steps (ms): the Group System runs at 10 Hz
@@ -40,7 +38,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 // How far apart coverage targets are kept (ERRATA note 8 asks for at least vehicle.separation). The
 // safety filter's passing layer slows every pair whose references come within its pass_range to
-// pass_speed (src/individual/avoidance/safety_filter.hpp), so free UAVs parked closer than that would
+// pass_speed (src/individual/avoidance/avoidance_config.hpp), so free UAVs parked closer than that would
 // crawl at pass_speed whenever they leave together for the same event, and drift while they hover.
 // Measured on scenarios/multi-uav.yaml (docs/mission.md): two UAVs dispatched from targets 0.55 m apart
 // flew 2.8 m at 0.28 m/s. The targets are therefore kept a pass_range apart.
@@ -84,6 +82,7 @@ struct Mission::Impl {
   std::vector<VehicleState> states;
   std::vector<Setpoint> setpoints;
   std::vector<std::uint8_t> passive;  // per flying UAV: landing (ignores its set-point)
+  std::vector<int> ids;               // per flying UAV: its vehicle index (the filter's tie-breaks)
   std::vector<std::size_t> flying;
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
@@ -165,16 +164,18 @@ struct Mission::Impl {
     states.resize(flying.size());
     setpoints.resize(flying.size());
     passive.resize(flying.size());
+    ids.resize(flying.size());
     auto t0 = Clock::now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       states[k] = uavs[flying[k]].state();
       setpoints[k] = uavs[flying[k]].control();
       // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
       passive[k] = uavs[flying[k]].landing_or_landed() ? 1 : 0;
+      ids[k] = states[k].vehicle;
     }
     times.following += seconds_since(t0);
     t0 = Clock::now();
-    filter.filter(states, setpoints, passive);
+    filter.filter(states, setpoints, passive, ids);
     times.avoidance += seconds_since(t0);
     const double t = now();
     for (std::size_t k = 0; k < flying.size(); ++k) {

@@ -15,8 +15,6 @@
 
 namespace ef::sim {
 
-namespace avoidance = ::ef;  // until the avoidance block has its namespace
-
 TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options) {
   if (scenario.paths.empty()) throw ScenarioError(scenario.source + ": paths: `track` needs at least one path");
   std::set<std::string> seen;
