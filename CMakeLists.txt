@@ -11,6 +11,7 @@ endif()
 
 option(EVENTFLEET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EVENTFLEET_BENCH "Build the Google Benchmark programs under bench/" ON)
+option(EVENTFLEET_EXAMPLES "Build the numbered examples under examples/ (and test that they run)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 if(EVENTFLEET_SANITIZE)
@@ -35,6 +36,9 @@ add_subdirectory(src)
 
 enable_testing()
 add_subdirectory(tests)
+if(EVENTFLEET_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(EVENTFLEET_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
