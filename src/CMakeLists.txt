@@ -37,6 +37,23 @@ target_link_libraries(eventfleet PRIVATE ef_sim ef_group ef_individual ef_io ef_
                       ef_following ef_avoidance ef_vehicle ef_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(eventfleet PRIVATE EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The built-in scenarios of `coverage` and `run`, embedded from their files (app/builtin_scenarios.hpp).
+set(ef_builtin_scenarios paper-fig3 paper-fig8)
+set(ef_builtin_files "")
+foreach(name IN LISTS ef_builtin_scenarios)
+  list(APPEND ef_builtin_files ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml)
+endforeach()
+list(JOIN ef_builtin_scenarios "," ef_builtin_names)
+set(ef_builtin_data ${CMAKE_CURRENT_BINARY_DIR}/app/builtin_scenarios_data.cpp)
+add_custom_command(
+  OUTPUT ${ef_builtin_data}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ef_builtin_data} -DDIR=${PROJECT_SOURCE_DIR}/scenarios
+          -DNAMES=${ef_builtin_names} -P ${CMAKE_CURRENT_SOURCE_DIR}/app/embed_scenarios.cmake
+  DEPENDS ${ef_builtin_files} ${CMAKE_CURRENT_SOURCE_DIR}/app/embed_scenarios.cmake
+  COMMENT "embedding the built-in scenarios"
+  VERBATIM)
+target_sources(eventfleet PRIVATE ${ef_builtin_data})
+
 # The ground station in a browser (issue 6): ef_server and the embedded page; eventfleet links it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake)

@@ -1,5 +1,5 @@
 // `eventfleet coverage [SCENARIO]`: the Group System's Coverage module on its own (cli.md). Without
-// a scenario it runs the built-in Fig. 3 scenario (a copy of scenarios/paper-fig3.yaml).
+// a scenario it runs the built-in Fig. 3 scenario (scenarios/paper-fig3.yaml, embedded at build time).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/builtin_scenarios.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/scenario.hpp"
@@ -19,34 +20,6 @@
 namespace ef::app {
 
 namespace {
-
-// Must stay identical to scenarios/paper-fig3.yaml (the end-to-end test compares both runs).
-constexpr const char* kPaperFig3 = R"(# The paper's Fig. 3: n = 3 UAVs, M = 2, a 100 x 100 grid on a square arena. The UAVs start near
-# the corner at the origin, as in the paper's simulations; single-UAV events are uniform over the
-# arena, events that need two UAVs gather around a hot spot.
-version: 1
-name: paper-fig3
-seed: 1
-domain:
-  bounds: [[0, 4], [0, 4]]
-  cells: [100, 100]
-demand:
-  - uavs: 1
-    rate: 0.02
-    density: uniform
-  - uavs: 2
-    rate: 0.01
-    density:
-      gaussians:
-        - {mean: [2.8, 2.6], sigma: [0.7, 0.7], weight: 1.0}
-cost:
-  kind: squared
-fleet:
-  vehicles:
-    - {id: uav1, start: [0.2, 0.2]}
-    - {id: uav2, start: [0.5, 0.2]}
-    - {id: uav3, start: [0.2, 0.5]}
-)";
 
 struct CoverageArgs {
   std::string scenario;
@@ -69,9 +42,9 @@ void run_coverage(const CoverageArgs& args) {
   if (!std::isfinite(args.tolerance) || args.tolerance < 0.0) throw InputError("--tolerance: must be a finite number >= 0");
   if (args.starts < 1) throw InputError("--starts: must be at least 1");
   if (args.threads < 1) throw InputError("--threads: must be at least 1");
-  const Scenario scenario = args.scenario.empty()
-                                ? parse_scenario(kPaperFig3, "(built-in paper-fig3)", std::filesystem::current_path())
-                                : load_scenario(args.scenario);
+  const Scenario scenario = args.scenario.empty() ? parse_scenario(builtin_scenario("paper-fig3"), "(built-in paper-fig3)",
+                                                                    std::filesystem::current_path())
+                                                   : load_scenario(args.scenario);
   const int dims = scenario.grid.dims();
   const coverage::CoverageProblem problem = coverage::make_coverage_problem(scenario);
   std::vector<Vec3> start;

@@ -1,6 +1,6 @@
 // `eventfleet run [SCENARIO] [--json] [--out DIR] [--policy paper|lloyd|static]` (cli.md): the main job.
 // The whole architecture serves the scenario's events with the full fleet simulation; without SCENARIO
-// it runs the built-in reproduction of the paper's Fig. 8 (the same text as scenarios/paper-fig8.yaml).
+// it runs the built-in reproduction of the paper's Fig. 8 (scenarios/paper-fig8.yaml, embedded at build time).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/builtin_scenarios.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "core/scenario.hpp"
@@ -24,38 +25,6 @@
 namespace ef::app {
 
 namespace {
-
-// The paper's Fig. 8 (section IV-A): three UAVs spread to their coverage positions, two events
-// appear, the two closest UAVs serve them while the third re-covers the area alone, and each UAV
-// rejoins the coverage when its event is served. Keep identical to scenarios/paper-fig8.yaml.
-constexpr const char* kPaperFig8 = R"yaml(# The paper's Fig. 8 (de Roo, Frasca, Carloni, section IV-A): the Group System of three UAVs.
-# (a) the UAVs leave their starts for the optimal coverage of three UAVs, (b) they hold it;
-# (c) two events appear: the two closest UAVs fly to them and the third is sent to the coverage
-# position of one UAV, the centre; (d) the first UAV arrives and rejoins: two free UAVs, whose
-# coverage puts both in the middle (the demand for two-UAV events dominates); (e) the second arrives;
-# (f) three free UAVs again, back in the configuration of (b).
-version: 1
-name: paper-fig8
-seed: 1
-domain:
-  bounds: [[0, 4], [0, 4]]
-  cells: [100, 100]
-  altitude: 1.0
-demand:
-  - {uavs: 1, rate: 0.01, density: uniform}
-  - {uavs: 2, rate: 0.02, density: uniform}
-fleet:
-  vehicles:
-    - {id: uav1, start: [0.3, 0.3]}
-    - {id: uav2, start: [0.9, 0.3]}
-    - {id: uav3, start: [0.3, 0.9]}
-events:
-  scripted:
-    - {time: 12.0, position: [0.7, 3.3], uavs: 1}
-    - {time: 12.0, position: [3.6, 0.5], uavs: 1}
-service_time: 0.0
-duration: 40
-)yaml";
 
 sim::CoveragePolicy parse_policy(const std::string& s) {
   if (s == "lloyd") return sim::CoveragePolicy::lloyd;
@@ -92,7 +61,7 @@ struct RunArgs {
 void run(const RunArgs& args) {
   const bool builtin = args.scenario.empty();
   const Scenario scenario =
-      builtin ? parse_scenario(kPaperFig8, "built-in:paper-fig8.yaml",
+      builtin ? parse_scenario(builtin_scenario("paper-fig8"), "built-in:paper-fig8.yaml",
                                std::filesystem::path(EVENTFLEET_SOURCE_DIR) / "scenarios")
               : load_scenario(args.scenario);
   if (args.duration && !(*args.duration > 0.0 && std::isfinite(*args.duration)))
