@@ -25,7 +25,7 @@
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/slots.hpp"
-#include "group/dispatch/travel_field.hpp"
+#include "individual/planning/travel_field.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/planning/grid_planner.hpp"
 #include "sim/individual_system.hpp"

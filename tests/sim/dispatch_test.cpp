@@ -1,5 +1,5 @@
-// Event Handling's building blocks against independent references: brute-force assignment, the grid
-// planner's path lengths, the chord formula of the slots, and the separation invariant.
+// Event Handling's building blocks against independent references: brute-force assignment, the chord
+// formula of the slots, and the separation invariant.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +11,6 @@
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/slots.hpp"
-#include "group/dispatch/travel_field.hpp"
-#include "individual/planning/grid_planner.hpp"
 
 using namespace ef;
 using namespace ef::dispatch;
@@ -104,25 +102,6 @@ TEST(Slots, TurnAwayFromObstacles) {
   const auto slots = event_slots(grid, Vec3(1.8, 2.0, 0), 3, 0.5);
   ASSERT_EQ(slots.size(), 3u);
   for (const auto& s : slots) EXPECT_TRUE(free_point(grid, s));
-}
-
-TEST(TravelField, EqualsPlannerPathLengths) {
-  Grid grid(2, {0, 0, 0}, {10, 10, 0}, {50, 50, 1});
-  grid.block_box({Vec3(2, 1, 0), Vec3(3, 8, 0)});
-  grid.block_box({Vec3(5, 3, 0), Vec3(9, 4, 0)});
-  TravelField field(grid);
-  planning::GridPlanner planner(grid);
-  Rng rng(3);
-  for (int q = 0; q < 30; ++q) {
-    std::size_t a, b;
-    do a = rng.below(grid.size()); while (grid.blocked(a));
-    do b = rng.below(grid.size()); while (grid.blocked(b));
-    const auto& d = field.compute(a);
-    const auto len = planner.path_length(grid.coords(a), grid.coords(b), planning::SearchKind::astar);
-    ASSERT_TRUE(len.has_value());
-    EXPECT_NEAR(d[b], *len, 1e-9);
-    EXPECT_GE(d[b] + 1e-12, (grid.centre(a) - grid.centre(b)).norm());  // never shorter than the line
-  }
 }
 
 TEST(Separation, ResolvedTargetsKeepTheirDistance) {

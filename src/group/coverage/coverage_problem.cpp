@@ -9,6 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/grid_graph.hpp"
+
 namespace ef::coverage {
 
 double CoverageProblem::total_mass() const {
@@ -105,42 +107,8 @@ Vec3 project_to_free_space(const Grid& grid, const Vec3& p) {
   const Vec3 q = clamp_to_domain(grid, p);
   const auto home = grid.cell_of(q);
   if (!home || !grid.blocked(grid.index((*home)[0], (*home)[1], (*home)[2]))) return q;
-  const int dims = grid.dims();
-  double h = grid.cell_size(0);
-  int extent = grid.cells()[0];
-  for (int d = 1; d < dims; ++d) {
-    h = std::min(h, grid.cell_size(d));
-    extent = std::max(extent, grid.cells()[static_cast<std::size_t>(d)]);
-  }
-  // Shells of cells at Chebyshev index distance r from the home cell: q lies within half a cell of
-  // the home centre, so every centre in shell r is at least (r - 1/2) h away. Stop once the best
-  // free centre found is nearer than that.
-  double best = std::numeric_limits<double>::infinity();
-  Vec3 out = q;
-  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (int r = 1; r <= extent; ++r) {
-    if (best < (r - 0.5) * h) break;
-    for (int d = 0; d < dims; ++d) {
-      const auto u = static_cast<std::size_t>(d);
-      lo[u] = std::max(0, (*home)[u] - r);
-      hi[u] = std::min(grid.cells()[u] - 1, (*home)[u] + r);
-    }
-    for (int z = lo[2]; z <= hi[2]; ++z)
-      for (int y = lo[1]; y <= hi[1]; ++y)
-        for (int x = lo[0]; x <= hi[0]; ++x) {
-          const int ring = std::max({std::abs(x - (*home)[0]), std::abs(y - (*home)[1]), std::abs(z - (*home)[2])});
-          if (ring != r) continue;
-          const std::size_t cell = grid.index(x, y, z);
-          if (grid.blocked(cell)) continue;
-          const Vec3 c = grid.centre(cell);
-          const double dist = (c - q).norm();
-          if (dist < best) {
-            best = dist;
-            out = c;
-          }
-        }
-  }
-  return out;
+  const std::size_t cell = nearest_free_cell(grid, q);
+  return cell < grid.size() ? grid.centre(cell) : q;
 }
 
 }  // namespace ef::coverage

@@ -51,8 +51,8 @@ CoverageProblem restrict_levels(const CoverageProblem& problem, int max_level);
 // Projects p onto the grid's bounds in the used dimensions (unused coordinates become 0).
 Vec3 clamp_to_domain(const Grid& grid, const Vec3& p);
 
-// clamp_to_domain, then out of obstacles: a point in a blocked cell moves to the nearest free cell
-// centre (ties: the first in a fixed scan order). Points in free cells, and grids without free
+// clamp_to_domain, then out of obstacles: a point in a blocked cell moves to the centre of the grid
+// graph's nearest free cell (ef::nearest_free_cell). Points in free cells, and grids without free
 // cells, are left as clamped. Cost O(R^(dims+1)) cell tests for a point R cells deep in an obstacle.
 Vec3 project_to_free_space(const Grid& grid, const Vec3& p);
 

@@ -13,9 +13,12 @@
 #include "core/grid.hpp"
 #include "core/messages.hpp"
 #include "core/vec.hpp"
-#include "group/dispatch/travel_field.hpp"
+#include "individual/planning/travel_field.hpp"
 
 namespace ef::dispatch {
+
+// The travel distances Event Handling ranks the fleet by are the planner's (individual/planning/).
+using planning::TravelField;
 
 // What an event at the head of the queue does while fewer UAVs are free than it still needs.
 enum class QueuePolicy {

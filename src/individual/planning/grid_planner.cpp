@@ -99,7 +99,7 @@ void Reservations::add_path(const std::vector<Cell>& path) {
 
 void Reservations::clear() { std::fill(counts_.begin(), counts_.end(), 0u); }
 
-GridPlanner::GridPlanner(const Grid& grid) : grid_(grid), layout_(grid) {
+GridPlanner::GridPlanner(const Grid& grid) : graph_(grid), layout_(grid) {
   const int dims = grid.dims();
   assert(dims >= 1 && dims <= 3);
   // Node ids are 32-bit; kNone is reserved.
@@ -111,46 +111,29 @@ GridPlanner::GridPlanner(const Grid& grid) : grid_(grid), layout_(grid) {
     free_[layout_.index(c)] = grid.blocked(idx) ? 0 : 1;
   }
 
-  // True step lengths per class (bit d set: the step moves along axis d): straight = cell size,
-  // diagonal = sqrt(dx^2 + dy^2 (+ dz^2)) (scenario.md, "Path-planning grid").
+  // The grid graph's true step lengths, quantised.
   double longest = 0.0;
-  for (int mask = 1; mask < 8; ++mask) {
-    double sq = 0.0;
-    for (int d = 0; d < 3; ++d)
-      if (mask & (1 << d)) sq += grid.cell_size(d) * grid.cell_size(d);
-    class_length_[static_cast<std::size_t>(mask)] = std::sqrt(sq);
-    longest = std::max(longest, class_length_[static_cast<std::size_t>(mask)]);
-  }
+  for (int mask = 1; mask < 8; ++mask) longest = std::max(longest, graph_.step_length(mask));
   assert(longest > 0.0 && std::isfinite(longest));
   quantum_ = longest / 68719476736.0;  // 2^36
   for (int mask = 1; mask < 8; ++mask)
-    class_cost_[static_cast<std::size_t>(mask)] =
-        std::llround(class_length_[static_cast<std::size_t>(mask)] / quantum_);
+    class_cost_[static_cast<std::size_t>(mask)] = std::llround(graph_.step_length(mask) / quantum_);
 
-  // Moves: every offset in {-1, 0, 1}^dims but zero. A step is legal when every cell of its bounding
-  // box is free: in 2-D both cells beside a diagonal (no corner cutting); in 3-D, for a face diagonal
-  // the two cells beside it, for a body diagonal all six other cells of its 2x2x2 box.
-  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (int d = 0; d < dims; ++d) lo[d] = -1, hi[d] = 1;
-  for (int dz = lo[2]; dz <= hi[2]; ++dz)
-    for (int dy = lo[1]; dy <= hi[1]; ++dy)
-      for (int dx = lo[0]; dx <= hi[0]; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        Direction dir;
-        dir.step = {dx, dy, dz};
-        dir.delta = dx * layout_.stride[0] + dy * layout_.stride[1] + dz * layout_.stride[2];
-        int mask = (dx != 0) | ((dy != 0) << 1) | ((dz != 0) << 2);
-        dir.cost = class_cost_[static_cast<std::size_t>(mask)];
-        // Sub-masks of the moving axes, the full one (the target) first.
-        dir.check_delta[static_cast<std::size_t>(dir.checks++)] = dir.delta;
-        for (int sub = mask - 1; sub > 0; sub = (sub - 1) & mask) {
-          std::int64_t off = 0;
-          for (int d = 0; d < 3; ++d)
-            if (sub & (1 << d)) off += dir.step[d] * layout_.stride[d];
-          dir.check_delta[static_cast<std::size_t>(dir.checks++)] = off;
-        }
-        directions_.push_back(dir);
-      }
+  // The grid graph's moves as padded index offsets. The corner rule becomes a list of cells to find
+  // free: the target first, then the move's corners (the padding makes bounds checks unnecessary).
+  for (const GridMove& move : graph_.moves()) {
+    const auto offset = [&](const Cell& c) {
+      return c[0] * layout_.stride[0] + c[1] * layout_.stride[1] + c[2] * layout_.stride[2];
+    };
+    Direction dir;
+    dir.step = move.offset;
+    dir.delta = offset(move.offset);
+    dir.cost = class_cost_[static_cast<std::size_t>(move.axes)];
+    dir.check_delta[static_cast<std::size_t>(dir.checks++)] = dir.delta;
+    for (int k = 0; k < move.corner_count; ++k)
+      dir.check_delta[static_cast<std::size_t>(dir.checks++)] = offset(move.corners[static_cast<std::size_t>(k)]);
+    directions_.push_back(dir);
+  }
 
   jps_ok_ = dims == 2 && class_cost_[1] == class_cost_[2];
 
@@ -171,29 +154,29 @@ Grid grid_from_movingai(const MovingAiMap& map) {
 }
 
 void GridPlanner::check_cell(const Cell& c, std::string_view what) const {
-  const int dims = grid_.dims();
+  const int dims = grid().dims();
   for (int d = 0; d < 3; ++d) {
-    const int limit = d < dims ? grid_.cells()[d] : 1;
+    const int limit = d < dims ? grid().cells()[d] : 1;
     if (c[d] < 0 || c[d] >= limit) {
-      if (dims == 1) throw InputError(fmt::format("{}: cell {} is outside the grid of {} cells", what, cell_text(c, dims), grid_.cells()[0]));
+      if (dims == 1) throw InputError(fmt::format("{}: cell {} is outside the grid of {} cells", what, cell_text(c, dims), grid().cells()[0]));
       if (dims == 2)
         throw InputError(fmt::format("{}: cell {} is outside the grid of {} x {} cells", what, cell_text(c, dims),
-                                     grid_.cells()[0], grid_.cells()[1]));
+                                     grid().cells()[0], grid().cells()[1]));
       throw InputError(fmt::format("{}: cell {} is outside the grid of {} x {} x {} cells", what, cell_text(c, dims),
-                                   grid_.cells()[0], grid_.cells()[1], grid_.cells()[2]));
+                                   grid().cells()[0], grid().cells()[1], grid().cells()[2]));
     }
   }
   if (!free_[layout_.index(c)]) throw InputError(fmt::format("{}: cell {} is blocked", what, cell_text(c, dims)));
 }
 
 Cell GridPlanner::snap(const Vec3& p, std::string_view what) const {
-  const int dims = grid_.dims();
+  const int dims = grid().dims();
   for (int d = 0; d < dims; ++d)
     if (!std::isfinite(p[d])) throw InputError(fmt::format("{}: coordinate {} is not a finite number", what, d + 1));
-  const auto cell = grid_.cell_of(p);
+  const auto cell = grid().cell_of(p);
   if (!cell) {
     std::string box;
-    for (int d = 0; d < dims; ++d) box += fmt::format("{}[{}, {}]", d ? " x " : "", grid_.lo()[d], grid_.hi()[d]);
+    for (int d = 0; d < dims; ++d) box += fmt::format("{}[{}, {}]", d ? " x " : "", grid().lo()[d], grid().hi()[d]);
     throw InputError(fmt::format("{}: point {} is outside the domain {}", what, point_text(p, dims), box));
   }
   if (!free_[layout_.index(*cell)])
@@ -201,20 +184,11 @@ Cell GridPlanner::snap(const Vec3& p, std::string_view what) const {
   return *cell;
 }
 
-double GridPlanner::step_length(const Cell& a, const Cell& b) const {
-  int mask = 0;
-  for (int d = 0; d < 3; ++d) {
-    assert(std::abs(a[d] - b[d]) <= 1);
-    if (a[d] != b[d]) mask |= 1 << d;
-  }
-  return class_length_[static_cast<std::size_t>(mask)];
-}
-
 double GridPlanner::grid_path_length(const std::vector<Cell>& cells) const {
   std::array<std::int64_t, 8> counts{};
   for (std::size_t i = 1; i < cells.size(); ++i) add_segment_counts(cells[i - 1], cells[i], counts);
   double length = 0.0;
-  for (std::size_t mask = 1; mask < 8; ++mask) length += static_cast<double>(counts[mask]) * class_length_[mask];
+  for (std::size_t mask = 1; mask < 8; ++mask) length += static_cast<double>(counts[mask]) * graph_.step_length(static_cast<int>(mask));
   return length;
 }
 
@@ -478,8 +452,8 @@ PlanResult GridPlanner::plan(const Cell& start, const Cell& goal, const Reservat
   if (reserved)
     for (std::size_t i = 1; i < result.cells.size(); ++i) result.overlap += reserved->count(result.cells[i]);
   if (options.shortcut) {
-    result.waypoints = shortcut_path(grid_, result.cells);
-    result.shortened_length = polyline_length(grid_, result.waypoints);
+    result.waypoints = shortcut_path(graph_.grid(), result.cells);
+    result.shortened_length = polyline_length(graph_.grid(), result.waypoints);
   }
   return result;
 }
@@ -496,7 +470,7 @@ std::optional<double> GridPlanner::path_length(const Cell& start, const Cell& go
   for (std::size_t node = layout_.index(goal); node != s; node = parent_[node])
     add_segment_counts(layout_.cell(parent_[node]), layout_.cell(node), counts);
   double length = 0.0;
-  for (std::size_t mask = 1; mask < 8; ++mask) length += static_cast<double>(counts[mask]) * class_length_[mask];
+  for (std::size_t mask = 1; mask < 8; ++mask) length += static_cast<double>(counts[mask]) * graph_.step_length(static_cast<int>(mask));
   return length;
 }
 

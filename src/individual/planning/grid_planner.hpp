@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "core/grid.hpp"
+#include "core/grid_graph.hpp"
 #include "core/movingai.hpp"
 #include "core/vec.hpp"
 
 namespace ef::planning {
 
-// A grid cell (i, j, k); unused dimensions are 0.
-using Cell = std::array<int, 3>;
+using ef::Cell;
 
 // The padded cell layout the planner searches: every used dimension gets one blocked cell on
 // each side, so a neighbour index never needs a bounds check.
@@ -103,12 +103,13 @@ class GridPlanner {
   // The cell containing p; InputError naming `what` when p is outside the domain or blocked.
   Cell snap(const Vec3& p, std::string_view what) const;
 
-  const Grid& grid() const { return grid_; }
+  const Grid& grid() const { return graph_.grid(); }
+  const GridGraph& graph() const { return graph_; }
   const PaddedLayout& layout() const { return layout_; }
   // True when JPS preserves optimality here (2-D, equal cell sizes).
   bool jps_applicable() const { return jps_ok_; }
   // Step length from cell a to a neighbouring cell b (domain units).
-  double step_length(const Cell& a, const Cell& b) const;
+  double step_length(const Cell& a, const Cell& b) const { return graph_.step_length(a, b); }
   // Length of a grid path in domain units.
   double grid_path_length(const std::vector<Cell>& cells) const;
   // Nodes expanded by the last query.
@@ -142,13 +143,12 @@ class GridPlanner {
   std::vector<Cell> reconstruct(std::size_t start, std::size_t goal) const;
   bool run_search(const Cell& start, const Cell& goal, const Reservations* reserved, SearchKind search);
 
-  Grid grid_;
+  GridGraph graph_;  // the moves, their lengths and the corner rule
   PaddedLayout layout_;
   bool jps_ok_ = false;
   std::vector<std::uint8_t> free_;  // padded; border cells blocked
   std::vector<Direction> directions_;
   std::array<std::int64_t, 8> class_cost_{};  // quantised length of a step moving along the axes in the bit mask
-  std::array<double, 8> class_length_{};      // true length of that step
   double quantum_ = 1.0;                      // domain units per quantised unit
 
   // Scratch, valid where stamp_ == generation_.

@@ -6,15 +6,9 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "core/grid_graph.hpp"
+
 namespace ef::planning {
-
-namespace {
-
-bool cell_free(const Grid& grid, const Cell& c) {
-  return !grid.blocked(grid.index(c[0], c[1], c[2]));
-}
-
-}  // namespace
 
 // In cell units the segment runs from a + 1/2 to b + 1/2, so along an axis that moves n cells it
 // crosses cell boundaries at t = (2j + 1) / (2n), j = 0 .. n-1. Crossing times of different axes are
@@ -26,7 +20,7 @@ bool line_of_sight(const Grid& grid, const Cell& a, const Cell& b) {
     assert(a[d] >= 0 && a[d] < grid.cells()[d]);
     assert(b[d] >= 0 && b[d] < grid.cells()[d]);
   }
-  if (!cell_free(grid, a) || !cell_free(grid, b)) return false;
+  if (grid.blocked(grid.index(a[0], a[1], a[2])) || grid.blocked(grid.index(b[0], b[1], b[2]))) return false;
   std::array<std::int64_t, 3> n{0, 0, 0}, next{0, 0, 0};
   std::array<int, 3> dir{0, 0, 0};
   for (int d = 0; d < dims; ++d) {
@@ -45,13 +39,11 @@ bool line_of_sight(const Grid& grid, const Cell& a, const Cell& b) {
     int mask = 0;
     for (int d = 0; d < dims; ++d)
       if (next[d] < n[d] && (2 * next[d] + 1) * n[best] == (2 * next[best] + 1) * n[d]) mask |= 1 << d;
-    // Every cell of the box spanned by c and c + the crossing axes, but c itself.
-    for (int sub = mask; sub > 0; sub = (sub - 1) & mask) {
-      Cell probe = c;
-      for (int d = 0; d < dims; ++d)
-        if (sub & (1 << d)) probe[d] += dir[d];
-      if (!cell_free(grid, probe)) return false;
-    }
+    // The step to the next cell moves along the crossing axes at once: the grid graph's corner rule.
+    Cell step{0, 0, 0};
+    for (int d = 0; d < dims; ++d)
+      if (mask & (1 << d)) step[d] = dir[d];
+    if (!step_clear(grid, c, step)) return false;
     for (int d = 0; d < dims; ++d)
       if (mask & (1 << d)) {
         c[d] += dir[d];

@@ -9,15 +9,15 @@
 #include <vector>
 
 #include "core/grid.hpp"
+#include "core/grid_graph.hpp"
 #include "core/vec.hpp"
 
-namespace ef::dispatch {
+namespace ef::planning {
 
 inline constexpr double unreachable = std::numeric_limits<double>::infinity();
 
-// The normative movement model: 8-connected in 2-D (26 in 3-D, 2 in 1-D), each step as long as the
-// straight line between the cell centres, and no corner cutting (a step needs every cell of its bounding
-// box free). The graph is symmetric, so distance(source -> c) is also distance(c -> source).
+// Distances in the grid graph (core/grid_graph.hpp), the planner's graph: GridPlanner::path_length and
+// this field agree. The graph is symmetric, so distance(source -> c) is also distance(c -> source).
 class TravelField {
  public:
   explicit TravelField(const Grid& grid);
@@ -28,22 +28,16 @@ class TravelField {
   // The same from the free cell nearest to point p (see nearest_free_cell).
   const std::vector<double>& compute(const Vec3& p);
 
-  // The free cell whose centre is closest to p (p clamped into the domain first); ties by index.
-  // Returns grid.size() when the grid has no free cell.
+  // The grid graph's nearest free cell to p clamped into the domain (a non-finite coordinate counts as
+  // the domain's lower bound). Returns grid.size() when the grid has no free cell.
   std::size_t nearest_free_cell(const Vec3& p) const;
 
-  const Grid& grid() const { return grid_; }
+  const Grid& grid() const { return graph_.grid(); }
 
  private:
-  struct Step {
-    std::array<int, 3> offset{0, 0, 0};
-    double length = 0.0;
-    std::vector<std::array<int, 3>> box;  // the other cells of the step's bounding box (must be free)
-  };
-  Grid grid_;
-  std::vector<Step> steps_;
+  GridGraph graph_;
   std::vector<double> distance_;
   std::vector<std::uint8_t> settled_;
 };
 
-}  // namespace ef::dispatch
+}  // namespace ef::planning
