@@ -48,25 +48,29 @@ TEST(FlightStack, ClosedLoopHoverHoldsPositionAndHoverRotorSpeed) {
 }
 
 TEST(FlightStack, LoopsRunAtTheirRates) {
+  // A set-point that moves every step, small enough that no output saturates: each run of a loop then
+  // changes its output, and an output that changes only on its loop's steps counts the loop's runs.
   FlightStack fs(vehicle::crazyflie2());
   fs.reset_hover(Vec3(0, 0, 1));
-  const Setpoint sp = hold(Vec3(0.5, 0.3, 1.2));
   AttitudeTarget last = fs.attitude_target();
   vehicle::RotorVector last_command = fs.last_mix().rotor_speed;
-  for (int k = 0; k < 200; ++k) {
-    fs.step(sp);
+  const int steps = static_cast<int>(std::lround(1.0 / FlightStack::step_seconds));  // one second
+  int position_updates = 0, attitude_updates = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * FlightStack::step_seconds;
+    fs.step(hold(Vec3(0.05 * std::sin(2 * pi * t), 0.05 * std::cos(2 * pi * t), 1.0 + 0.02 * t)));
     const AttitudeTarget now = fs.attitude_target();
     const bool target_changed = now.roll != last.roll || now.pitch != last.pitch || now.thrust != last.thrust;
-    if (k % FlightStack::position_period != 0) {
-      EXPECT_FALSE(target_changed) << "step " << k;
-    }
     const bool command_changed = fs.last_mix().rotor_speed != last_command;
-    if (k % FlightStack::attitude_period != 0) {
-      EXPECT_FALSE(command_changed) << "step " << k;
-    }
+    EXPECT_EQ(target_changed, k % FlightStack::position_period == 0) << "position loop, step " << k;
+    EXPECT_EQ(command_changed, k % FlightStack::attitude_period == 0) << "attitude loop, step " << k;
+    position_updates += target_changed;
+    attitude_updates += command_changed;
     last = now;
     last_command = fs.last_mix().rotor_speed;
   }
+  EXPECT_EQ(position_updates, 100);  // 100 Hz
+  EXPECT_EQ(attitude_updates, 500);  // 500 Hz
 }
 
 // An analytic Lissajous reference at up to 1 m/s with its velocity and acceleration.

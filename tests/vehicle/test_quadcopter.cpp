@@ -103,12 +103,27 @@ TEST(Mixer, PlusLayoutReproducesPrintedRollRowAndFlipsPitchRow) {
 }
 
 TEST(Mixer, XLayoutLeverArmIsArmOverRootTwo) {
+  // Rigid-body torque of rotors placed independently of rotor_geometry: on the X's diagonals at the
+  // arm's length from the centre (rotors 1 to 4 at -45, -135, 135 and 45 degrees), spinning
+  // alternately. Each thrust's lever about the x and y axes is then arm * cos 45 = arm / sqrt 2.
   const QuadcopterParams p = crazyflie2(RotorLayout::x);
   const Mixer mixer(p);
-  // Left rotors (3, 4) one newton more than right rotors (1, 2): roll torque 2 * a * 1 N.
-  const Wrench u = mixer.wrench_from_thrusts(RotorVector(0, 0, 1, 1));
-  EXPECT_NEAR(u[1], 2 * 0.046 / std::sqrt(2.0), 1e-15);
-  EXPECT_NEAR(0.046 / std::sqrt(2.0), 0.0325, 5e-5);
+  const double angle[4] = {-pi / 4, -3 * pi / 4, 3 * pi / 4, pi / 4};
+  const double spin[4] = {1, -1, 1, -1};
+  const RotorVector w(1500, 1700, 1900, 2100);
+  Wrench expected = Wrench::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const double f = p.thrust_coefficient * w[i] * w[i];
+    const Eigen::Vector3d r(p.arm_length * std::cos(angle[i]), p.arm_length * std::sin(angle[i]), 0.0);
+    expected[0] += f;
+    expected.tail<3>() += r.cross(Eigen::Vector3d(0, 0, f)) - spin[i] * p.yaw_torque_ratio * f * Eigen::Vector3d::UnitZ();
+  }
+  const Wrench u = mixer.wrench_from_speeds(w);
+  EXPECT_LT((u - expected).cwiseAbs().maxCoeff(), 1e-15 * expected.cwiseAbs().maxCoeff() + 1e-18)
+      << "mixer " << u.transpose() << "\nrigid body " << expected.transpose();
+  // The same in the closed form: left rotors (3, 4) one newton more than right (1, 2) give a roll
+  // torque of 2 newtons times the per-axis lever arm.
+  EXPECT_NEAR(mixer.wrench_from_thrusts(RotorVector(0, 0, 1, 1))[1], 2 * p.arm_length / std::sqrt(2.0), 1e-15);
 }
 
 QuadcopterParams ideal(QuadcopterParams p) {
