@@ -2,7 +2,14 @@
 // on, external events validated). The end-to-end runs of `eventfleet run` are in tests/cli/run_cli_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <map>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/scenario.hpp"
@@ -48,18 +55,35 @@ TEST(Mission, ScriptedEventsAreServedWithWaitingTimes) {
 duration: 25
 )");
   sim::Mission mission(sc, {});
-  while (!mission.finished()) mission.advance(1.0);
+  // The fleet's positions when each event appears (the events fall on whole seconds).
+  std::map<double, std::vector<Vec3>> positions_at;
+  while (!mission.finished()) {
+    mission.advance(1.0);
+    for (const auto& e : sc.scripted_events)
+      if (std::abs(mission.time() - e.time) < 1e-9)
+        for (const auto& v : mission.vehicles()) positions_at[e.time].push_back(v.position);
+  }
   const auto m = mission.metrics();
   expect_invariants(m);
   EXPECT_EQ(m.generated, 2);
   EXPECT_EQ(m.served, 2);
+  const double pi = 3.14159265358979323846;
   for (const auto& e : mission.events()) {
     ASSERT_TRUE(e.waiting_time.has_value());
     EXPECT_EQ(static_cast<int>(e.vehicles.size()), e.uavs);
-    // No UAV flies faster than max_speed: the wait is at least the straight distance of the nearest.
-    double nearest = 1e9;
-    for (const auto& v : sc.vehicles) nearest = std::min(nearest, (v.start - e.position).norm());
-    EXPECT_GE(*e.waiting_time, (nearest - 0.5 - sc.vehicle.arrival_radius) / sc.vehicle.max_speed);
+    // No UAV flies faster than max_speed, and the event is served when its m-th UAV is within the arrival
+    // radius of its slot, the slots lying on a circle of radius separation / (2 sin(pi / m)) around the
+    // event: the wait is at least the m-th smallest distance from the fleet to the event, less that
+    // radius and the arrival radius, over max_speed.
+    ASSERT_EQ(positions_at.count(e.time), 1u) << "event at " << e.time;
+    std::vector<double> distance;
+    for (const Vec3& p : positions_at[e.time]) distance.push_back((p.head<2>() - e.position.head<2>()).norm());
+    std::sort(distance.begin(), distance.end());
+    ASSERT_GE(static_cast<int>(distance.size()), e.uavs);
+    const double ring = e.uavs == 1 ? 0.0 : sc.vehicle.separation / (2 * std::sin(pi / e.uavs));
+    const double bound = (distance[static_cast<std::size_t>(e.uavs - 1)] - ring - sc.vehicle.arrival_radius) / sc.vehicle.max_speed;
+    EXPECT_GT(bound, 0.5) << "the bound must say something here";
+    EXPECT_GE(*e.waiting_time, bound) << "event at " << e.time << " for " << e.uavs;
   }
   EXPECT_GT(m.min_separation, 0.9 * sc.vehicle.separation);
   EXPECT_GT(mission.coverage_bound(), 0.0);
@@ -190,8 +214,46 @@ TEST(Mission, ArrivingPairsKeepTheSeparation) {
   Scenario sc = load_scenario(std::string(EVENTFLEET_SOURCE_DIR) + "/scenarios/multi-uav.yaml");
   sc.seed = 5;
   sc.duration = 960.0;
+  const double window_start = 945.0;
   sim::Mission mission(sc, {});
-  while (!mission.finished()) mission.advance(10.0);
+  while (mission.time() < window_start - 10.0 + 1e-9) mission.advance(10.0);
+  // Through the window in small steps: per 2-UAV event, when each of its UAVs first came within the
+  // arrival radius of its slot, and how close the two came to each other meanwhile.
+  struct Pair {
+    std::map<std::string, double> arrival;
+    double closest = std::numeric_limits<double>::infinity();
+  };
+  std::map<int, Pair> pairs;
+  std::map<int, int> uavs_of;
+  for (const auto& e : mission.events()) uavs_of[e.id] = e.uavs;
+  while (!mission.finished()) {
+    mission.advance(0.01);
+    for (const auto& e : mission.events()) uavs_of[e.id] = e.uavs;
+    const auto vs = mission.vehicles();
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      if (vs[i].event < 0 || uavs_of[vs[i].event] != 2) continue;
+      Pair& pair = pairs[vs[i].event];
+      if ((vs[i].position - vs[i].goal).norm() < sc.vehicle.arrival_radius) pair.arrival.emplace(vs[i].id, mission.time());
+      for (std::size_t j = i + 1; j < vs.size(); ++j)
+        if (vs[j].event == vs[i].event) pair.closest = std::min(pair.closest, (vs[i].position - vs[j].position).norm());
+    }
+  }
+  // The situation the test is named for: a pair of one event arriving within two seconds of each other
+  // in the window, close (within two separations) on the way in.
+  std::string seen;
+  const Pair* arriving = nullptr;
+  for (const auto& [id, pair] : pairs) {
+    seen += fmt::format("event {}: closest {:.4f} m, arrivals", id, pair.closest);
+    for (const auto& [v, t] : pair.arrival) seen += fmt::format(" {} at {:.2f} s", v, t);
+    seen += "\n";
+    if (pair.arrival.size() != 2) continue;
+    const double first = pair.arrival.begin()->second, second = std::next(pair.arrival.begin())->second;
+    if (std::min(first, second) >= window_start && std::abs(first - second) <= 2.0 &&
+        pair.closest < 2 * sc.vehicle.separation)
+      arriving = &pair;
+  }
+  ASSERT_NE(arriving, nullptr) << "no 2-UAV event's pair arrives together after " << window_start << " s:\n" << seen;
+  EXPECT_GE(arriving->closest, sc.vehicle.separation) << seen;
   EXPECT_EQ(mission.metrics().separation_violations, 0);
   EXPECT_GE(mission.metrics().min_separation, sc.vehicle.separation);
   expect_invariants(mission.metrics());
