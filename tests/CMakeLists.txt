@@ -1,23 +1,35 @@
 # One GoogleTest program per tested block: tests/<block>/*.cpp -> test_<block>, linked to ef_<block>.
 find_package(GTest REQUIRED)
 
+# GoogleTest's main, but a run with skipped tests exits 77 (ctest: "Skipped", not "Passed").
+add_library(ef_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/main/test_main.cpp)
+target_link_libraries(ef_test_main PUBLIC GTest::gtest)
+
 function(ef_test block)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${block}/*.cpp)
   if(NOT srcs)
     return()
   endif()
   add_executable(test_${block} ${srcs})
-  target_link_libraries(test_${block} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(test_${block} PRIVATE ${ARGN} ef_test_main GTest::gtest GTest::gmock
                         nlohmann_json::nlohmann_json)
   target_compile_definitions(test_${block} PRIVATE
     EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EVENTFLEET_SHARED_DATA="${EVENTFLEET_SHARED_DATA}"
     EVENTFLEET_BINARY="$<TARGET_FILE:eventfleet>")
-  # Only the end-to-end suites run the real binary; unit suites must not wait for (or break with) it.
-  if(block STREQUAL "cli")
-    add_dependencies(test_${block} eventfleet)
-  endif()
+  # A suite that runs the real binary (a source names EVENTFLEET_BINARY) depends on it, so it never tests
+  # a stale one; the others must not wait for (or break with) it.
+  file(GLOB sources_and_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${block}/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/${block}/*.hpp)
+  foreach(source IN LISTS sources_and_headers)
+    file(STRINGS ${source} runs_binary REGEX "EVENTFLEET_BINARY" LIMIT_COUNT 1)
+    if(runs_binary)
+      add_dependencies(test_${block} eventfleet)
+      break()
+    endif()
+  endforeach()
   add_test(NAME ${block} COMMAND test_${block} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${block} PROPERTIES SKIP_RETURN_CODE 77)
 endfunction()
 
 ef_test(core       ef_core)
