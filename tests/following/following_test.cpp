@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 
 #include "core/rng.hpp"
 #include "individual/following/path_follower.hpp"
@@ -14,6 +16,9 @@
 
 namespace ef {
 namespace {
+
+// A point with every digit, so that a failing draw can be rebuilt.
+std::string text(const Vec3& p) { return fmt::format("({:.17g}, {:.17g}, {:.17g})", p[0], p[1], p[2]); }
 
 // A random orthonormal frame, so that planar constructions are tested in every orientation.
 Eigen::Matrix3d random_rotation(Rng& rng) {
@@ -32,6 +37,8 @@ TEST(Circumradius, PointsOnAKnownCircleInAnyPlane) {
       const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
       point = centre + frame * Vec3(radius * std::cos(angle), radius * std::sin(angle), 0.0);
     }
+    SCOPED_TRACE(fmt::format("trial {}: radius {:.17g}, centre {}, points {}, {}, {}", trial, radius, text(centre),
+                             text(p[0]), text(p[1]), text(p[2])));
     // Skip nearly degenerate draws (two angles almost equal).
     if ((p[0] - p[1]).norm() < 1e-3 * radius || (p[1] - p[2]).norm() < 1e-3 * radius ||
         (p[0] - p[2]).norm() < 1e-3 * radius)
@@ -180,6 +187,7 @@ TEST(CrossTrackError, MatchesBruteForceOverTheWholePolyline) {
   }
   for (int trial = 0; trial < 40; ++trial) {
     const Vec3 p(rng.uniform(-1, 5), rng.uniform(-1, 5), rng.uniform(-1, 2));
+    SCOPED_TRACE(fmt::format("trial {}: point {}", trial, text(p)));
     double brute = std::numeric_limits<double>::infinity();
     for (const auto& s : samples) brute = std::min(brute, (s - p).norm());
     const double exact = cross_track_error(polyline, true, p);

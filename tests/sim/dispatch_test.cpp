@@ -7,6 +7,9 @@
 #include <limits>
 #include <numeric>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "core/rng.hpp"
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
@@ -44,11 +47,12 @@ TEST(Assignment, BottleneckMatchesBruteForce) {
     std::vector<std::vector<double>> cost(rows, std::vector<double>(cols));
     for (auto& r : cost)
       for (double& v : r) v = std::floor(rng.uniform(0, 10));  // many ties
+    SCOPED_TRACE(fmt::format("trial {}, cost (rows x columns) {}", trial, cost));
     const auto got = bottleneck_assignment(cost);
     const auto want = brute_force(cost);
     ASSERT_TRUE(got.feasible);
-    EXPECT_DOUBLE_EQ(got.bottleneck, want.first) << "trial " << trial;
-    EXPECT_DOUBLE_EQ(got.total, want.second) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(got.bottleneck, want.first);
+    EXPECT_DOUBLE_EQ(got.total, want.second);
     std::vector<int> used = got.row_of;
     std::sort(used.begin(), used.end());
     EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end()) << "a row used twice";
@@ -62,6 +66,7 @@ TEST(Assignment, MinSumMatchesBruteForceAndForbiddenPairs) {
     std::vector<std::vector<double>> cost(n, std::vector<double>(n));
     for (auto& r : cost)
       for (double& v : r) v = rng.uniform(0, 10);
+    SCOPED_TRACE(fmt::format("trial {}, cost {}", trial, cost));  // shortest round-trip digits
     double best = std::numeric_limits<double>::infinity();
     std::vector<std::size_t> perm(n);
     std::iota(perm.begin(), perm.end(), 0);
