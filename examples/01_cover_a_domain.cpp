@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/coverage_problem.hpp"
 #include "group/coverage/optimiser.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <cstdlib>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "individual/planning/grid_planner.hpp"
 
 int main(int argc, char** argv) {

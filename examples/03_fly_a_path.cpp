@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "individual/following/path_follower.hpp"
 #include "individual/individual_system.hpp"
 

@@ -3,7 +3,7 @@
 // would. Usage: 04_run_a_mission [SCENARIO]
 #include <fmt/format.h>
 
-#include "core/scenario.hpp"
+#include "scenario/load_scenario.hpp"
 #include "group/coverage/coverage_problem.hpp"
 #include "sim/mission.hpp"
 

@@ -15,7 +15,7 @@
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/slots.hpp"
-#include "group/dispatch/travel_field.hpp"
+#include "individual/planning/travel_field.hpp"
 
 namespace ef::group {
 
@@ -239,7 +239,7 @@ struct GroupSystem::Impl {
           for (std::size_t c = 0; c < targets.size(); ++c) cost[r][c] = (targets[c] - here).norm();
         }
       } else {
-        dispatch::TravelField field(sc.grid);
+        planning::TravelField field(sc.grid);
         std::vector<std::size_t> cells;
         for (int v : free) cells.push_back(field.nearest_free_cell(domain_position(v)));
         for (std::size_t c = 0; c < targets.size(); ++c) {

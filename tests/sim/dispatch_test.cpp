@@ -1,5 +1,5 @@
-// Event Handling's building blocks against independent references: brute-force assignment, the grid
-// planner's path lengths, the chord formula of the slots, and the separation invariant.
+// Event Handling's building blocks against independent references: brute-force assignment, the chord
+// formula of the slots, and the separation invariant.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,12 +7,13 @@
 #include <limits>
 #include <numeric>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "core/rng.hpp"
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/slots.hpp"
-#include "group/dispatch/travel_field.hpp"
-#include "individual/planning/grid_planner.hpp"
 
 using namespace ef;
 using namespace ef::dispatch;
@@ -46,11 +47,12 @@ TEST(Assignment, BottleneckMatchesBruteForce) {
     std::vector<std::vector<double>> cost(rows, std::vector<double>(cols));
     for (auto& r : cost)
       for (double& v : r) v = std::floor(rng.uniform(0, 10));  // many ties
+    SCOPED_TRACE(fmt::format("trial {}, cost (rows x columns) {}", trial, cost));
     const auto got = bottleneck_assignment(cost);
     const auto want = brute_force(cost);
     ASSERT_TRUE(got.feasible);
-    EXPECT_DOUBLE_EQ(got.bottleneck, want.first) << "trial " << trial;
-    EXPECT_DOUBLE_EQ(got.total, want.second) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(got.bottleneck, want.first);
+    EXPECT_DOUBLE_EQ(got.total, want.second);
     std::vector<int> used = got.row_of;
     std::sort(used.begin(), used.end());
     EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end()) << "a row used twice";
@@ -64,6 +66,7 @@ TEST(Assignment, MinSumMatchesBruteForceAndForbiddenPairs) {
     std::vector<std::vector<double>> cost(n, std::vector<double>(n));
     for (auto& r : cost)
       for (double& v : r) v = rng.uniform(0, 10);
+    SCOPED_TRACE(fmt::format("trial {}, cost {}", trial, cost));  // shortest round-trip digits
     double best = std::numeric_limits<double>::infinity();
     std::vector<std::size_t> perm(n);
     std::iota(perm.begin(), perm.end(), 0);
@@ -104,25 +107,6 @@ TEST(Slots, TurnAwayFromObstacles) {
   const auto slots = event_slots(grid, Vec3(1.8, 2.0, 0), 3, 0.5);
   ASSERT_EQ(slots.size(), 3u);
   for (const auto& s : slots) EXPECT_TRUE(free_point(grid, s));
-}
-
-TEST(TravelField, EqualsPlannerPathLengths) {
-  Grid grid(2, {0, 0, 0}, {10, 10, 0}, {50, 50, 1});
-  grid.block_box({Vec3(2, 1, 0), Vec3(3, 8, 0)});
-  grid.block_box({Vec3(5, 3, 0), Vec3(9, 4, 0)});
-  TravelField field(grid);
-  planning::GridPlanner planner(grid);
-  Rng rng(3);
-  for (int q = 0; q < 30; ++q) {
-    std::size_t a, b;
-    do a = rng.below(grid.size()); while (grid.blocked(a));
-    do b = rng.below(grid.size()); while (grid.blocked(b));
-    const auto& d = field.compute(a);
-    const auto len = planner.path_length(grid.coords(a), grid.coords(b), planning::SearchKind::astar);
-    ASSERT_TRUE(len.has_value());
-    EXPECT_NEAR(d[b], *len, 1e-9);
-    EXPECT_GE(d[b] + 1e-12, (grid.centre(a) - grid.centre(b)).norm());  // never shorter than the line
-  }
 }
 
 TEST(Separation, ResolvedTargetsKeepTheirDistance) {

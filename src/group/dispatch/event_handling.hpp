@@ -13,9 +13,12 @@
 #include "core/grid.hpp"
 #include "core/messages.hpp"
 #include "core/vec.hpp"
-#include "group/dispatch/travel_field.hpp"
+#include "individual/planning/travel_field.hpp"
 
 namespace ef::dispatch {
+
+// The travel distances Event Handling ranks the fleet by are the planner's (individual/planning/).
+
 
 // What an event at the head of the queue does while fewer UAVs are free than it still needs.
 enum class QueuePolicy {
@@ -82,7 +85,7 @@ class EventHandling {
   void insert(Entry entry);
   Grid grid_;
   DispatchConfig config_;
-  TravelField field_;
+  planning::TravelField field_;
   std::vector<Entry> queue_;     // waiting for UAVs, in (time, id) order
   std::vector<Entry> assigned_;  // every slot held (kept for reopen and slots())
 };

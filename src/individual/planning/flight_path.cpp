@@ -1,26 +1,17 @@
 // The flown paths on the grid; see flight_path.hpp.
 #include "individual/planning/flight_path.hpp"
 
+#include "core/grid_graph.hpp"
 #include "individual/planning/line_of_sight.hpp"
 
 namespace ef::planning {
 
 namespace {
 
-// The free cell nearest to a domain point (the point's own cell when it is free).
+// The free cell nearest to a domain point (the point's own cell when it is free): the grid graph's rule.
 Cell free_cell_near(const Grid& grid, const Vec3& p) {
-  if (auto c = grid.cell_of(p); c && !grid.blocked(grid.index((*c)[0], (*c)[1], (*c)[2]))) return *c;
-  std::size_t best = 0;
-  double best_d = -1.0;
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    if (grid.blocked(i)) continue;
-    const double d = (grid.centre(i) - p).squaredNorm();
-    if (best_d < 0.0 || d < best_d) {
-      best_d = d;
-      best = i;
-    }
-  }
-  return grid.coords(best);
+  const std::size_t c = nearest_free_cell(grid, p);
+  return grid.coords(c < grid.size() ? c : 0);
 }
 
 }  // namespace
