@@ -29,7 +29,7 @@ ef_test(following  ef_following ef_core)
 ef_test(avoidance  ef_avoidance ef_core)
 ef_test(track      ef_sim)
 ef_test(io         ef_io ef_core)
-ef_test(group      ef_group ef_core)
+ef_test(group      ef_group ef_dispatch ef_core)
 ef_test(sim        ef_sim)
 ef_test(cli        ef_core)   # end-to-end: runs the real eventfleet binary
 include(${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake OPTIONAL)  # the ground station (issue 6)

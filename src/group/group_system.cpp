@@ -348,6 +348,7 @@ struct GroupSystem::Impl {
     for (auto& e : events) {
       if (!e.served || e.done || t < e.served_at + sc.service_time) continue;
       e.done = true;
+      handling.complete(e.event.id);
       for (int v : e.holders) release(static_cast<std::size_t>(v));
     }
     // Event Handling.

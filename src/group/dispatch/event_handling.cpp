@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "group/dispatch/assignment.hpp"
+#include "group/dispatch/slot_manager.hpp"
 #include "group/dispatch/slots.hpp"
 
 namespace ef::dispatch {
@@ -23,7 +24,7 @@ std::optional<std::string> EventHandling::check(const Event& event, int active_v
   if (event.uavs < 1) return fmt::format("it needs {} UAVs; at least 1 is required", event.uavs);
   if (event.uavs > active_vehicles)
     return fmt::format("it needs {} UAVs but only {} are in service", event.uavs, active_vehicles);
-  if (event_slots(grid_, event.position, event.uavs, config_.separation).empty())
+  if (place_slots(grid_, event.position, event.uavs, config_.separation, {}).empty())
     return fmt::format("no free room for {} slots {} m apart around it", event.uavs, config_.separation);
   return std::nullopt;
 }
@@ -32,8 +33,8 @@ std::optional<std::string> EventHandling::submit(const Event& event, int active_
   if (auto reason = check(event, active_vehicles)) return reason;
   Entry entry;
   entry.event = event;
-  entry.slots = event_slots(grid_, event.position, event.uavs, config_.separation);
-  entry.holder.assign(entry.slots.size(), -1);
+  // The slots are placed when the event's turn comes, against the slots claimed then.
+  entry.holder.assign(static_cast<std::size_t>(event.uavs), -1);
   insert(std::move(entry));
   return std::nullopt;
 }
@@ -62,6 +63,24 @@ void EventHandling::reopen(int event, int vehicle) {
   }
 }
 
+void EventHandling::complete(int event) {
+  auto match = [&](const Entry& e) { return e.event.id == event; };
+  std::erase_if(assigned_, match);
+  std::erase_if(queue_, match);
+}
+
+std::vector<Vec3> EventHandling::claimed_slots(const FleetStatus& fleet) const {
+  std::vector<Vec3> claimed;
+  for (const auto& e : assigned_) claimed.insert(claimed.end(), e.slots.begin(), e.slots.end());
+  for (const auto& e : queue_)
+    if (std::any_of(e.holder.begin(), e.holder.end(), [](int h) { return h >= 0; }))
+      claimed.insert(claimed.end(), e.slots.begin(), e.slots.end());
+  // UAVs out of service hold their position (landed where they failed).
+  for (std::size_t v = 0; v < fleet.positions.size(); ++v)
+    if (!fleet.active[v]) claimed.push_back(fleet.positions[v]);
+  return claimed;
+}
+
 std::vector<int> EventHandling::queue() const {
   std::vector<int> out;
   for (const auto& e : queue_) out.push_back(e.event.id);
@@ -85,6 +104,7 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
     if (fleet.active[v]) cell_of[v] = field_.nearest_free_cell(fleet.positions[v]);
   int active = 0;
   for (std::size_t v = 0; v < n; ++v) active += fleet.active[v] ? 1 : 0;
+  std::vector<Vec3> claimed = claimed_slots(fleet);
 
   std::size_t k = 0;
   while (k < queue_.size()) {
@@ -99,6 +119,20 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       continue;
     }
     if (candidates.empty()) break;
+    const bool unclaimed = std::all_of(entry.holder.begin(), entry.holder.end(), [](int h) { return h < 0; });
+    if (unclaimed) {
+      // Placed against what is claimed now; an event that cannot be placed yet waits, keeping its
+      // place, and does not hold up the events behind it.
+      auto slots = place_slots(grid_, entry.event.position, entry.event.uavs, config_.separation, claimed);
+      if (slots.empty()) {
+        ++k;
+        continue;
+      }
+      if (slots != entry.slots) {
+        entry.slots = std::move(slots);
+        entry.field.clear();
+      }
+    }
     if (entry.field.empty()) {
       for (const Vec3& s : entry.slots) entry.field.push_back(field_.compute(s));
     }
@@ -159,6 +193,7 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       a.slots.push_back(entry.slots[s]);
     }
     out.assignments.push_back(std::move(a));
+    if (unclaimed) claimed.insert(claimed.end(), entry.slots.begin(), entry.slots.end());
     if (std::all_of(entry.holder.begin(), entry.holder.end(), [](int h) { return h >= 0; })) {
       entry.field.clear();
       entry.field.shrink_to_fit();

@@ -59,7 +59,11 @@ class EventHandling {
   // event takes its place in the queue by its original time.
   void reopen(int event, int vehicle);
 
-  // First come, first served: walks the queue in order and hands free UAVs to events.
+  // The event is over (served and its service done): its slots are no longer claimed.
+  void complete(int event);
+
+  // First come, first served: walks the queue in order and hands free UAVs to events. An event's slots
+  // are placed when it first takes UAVs, clear of every slot claimed then (slot_manager.hpp).
   DispatchOutcome dispatch(const FleetStatus& fleet);
 
   // Travel time (s) along the planned grid path from p to every cell, for tests and the coverage bound.
@@ -80,6 +84,8 @@ class EventHandling {
     std::vector<std::vector<double>> field; // per slot: grid path lengths (cached while queued)
   };
   void insert(Entry entry);
+  // The slots of events being served or flown to, and the positions of UAVs out of service.
+  std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
   Grid grid_;
   DispatchConfig config_;
   TravelField field_;

@@ -1,0 +1,27 @@
+// Where an event's UAVs wait, given the slots other events have claimed (cli.md, "Slots when events
+// crowd each other", normative): claimed slots always keep `separation` from each other and from UAVs
+// that hold a position; a crowded event's slots move to the nearest positions that keep it, each within
+// one separation of its ring, in the free part of the domain; where none exist yet, the event waits.
+#pragma once
+
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/vec.hpp"
+
+namespace ef::dispatch {
+
+// The m slots of an event at `centre`, every one in a free cell, at least `separation` from each other and
+// from every point of `claimed`, and within one separation of the event's ring (the smallest circle that
+// keeps m evenly spaced slots `separation` apart). First the ring itself, turned and then widened by at
+// most one separation; failing that, each slot on its own at the nearest such point to its ring place.
+// Empty when no such set exists (the event waits until claims are released). Deterministic.
+std::vector<Vec3> place_slots(const Grid& grid, const Vec3& centre, int uavs, double separation,
+                              const std::vector<Vec3>& claimed);
+
+// True when every slot is free, the slots are `separation` apart from each other and from `claimed`
+// (the invariant place_slots keeps; also what the tests check it by).
+bool slots_keep_separation(const Grid& grid, const std::vector<Vec3>& slots, double separation,
+                           const std::vector<Vec3>& claimed);
+
+}  // namespace ef::dispatch
