@@ -165,6 +165,8 @@ void run(const RunArgs& args) {
   summary["min_separation"] = metrics.min_separation;
   summary["separation_violations"] = metrics.separation_violations;
   summary["distance_flown"] = metrics.distance_flown;
+  summary["stalls"] = metrics.stalls;
+  summary["stalls_resolved"] = metrics.stalls_resolved;
   summary["coverage_bound"] = mission.coverage_bound();
   summary["duration"] = mission.time();
   doc["summary"] = summary;

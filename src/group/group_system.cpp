@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 
 #include "core/frame.hpp"
@@ -14,6 +15,7 @@
 #include "group/coverage/optimiser.hpp"
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
+#include "group/dispatch/progress_monitor.hpp"
 #include "group/dispatch/slots.hpp"
 #include "individual/planning/travel_field.hpp"
 
@@ -56,6 +58,12 @@ struct GroupSystem::Impl {
   std::vector<CoverageState> cov;
   std::vector<Vec3> positions;  // the vehicles' last measured positions (flight coordinates)
   GroupOutput out;              // what the call in progress sends
+  double now = 0.0;             // the time of the call in progress
+
+  // Liveness: assigned UAVs that make no progress towards their slot (progress_monitor.hpp).
+  dispatch::ProgressMonitor progress;
+  std::vector<std::uint8_t> stalled;  // per vehicle: stalled since its goal was sent
+  StallCounts stalls;
 
   coverage::CoverageProblem full_problem;    // every level, the scenario's cost
   coverage::CoverageProblem coarse_problem;  // the same on the re-coverage grid (see coarsen)
@@ -75,8 +83,10 @@ struct GroupSystem::Impl {
         options(opts),
         handling(sc.grid, dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
                                                    opts.hold_partial ? dispatch::QueuePolicy::hold
-                                                                     : dispatch::QueuePolicy::wait}) {
+                                                                     : dispatch::QueuePolicy::wait}),
+        progress(sc.vehicles.size()) {
     rec.resize(sc.vehicles.size());
+    stalled.assign(sc.vehicles.size(), 0);
     cov.resize(sc.vehicles.size());
     positions.assign(sc.vehicles.size(), Vec3::Zero());
     full_problem = coverage::make_coverage_problem(sc);
@@ -225,6 +235,13 @@ struct GroupSystem::Impl {
     for (std::size_t i = 0; i < rec.size(); ++i)
       if (rec[i].status == VehicleStatus::assigned || rec[i].status == VehicleStatus::serving)
         fixed.push_back(to_domain(sc, cov[i].sent->position));
+    // A stalled UAV's way to its slot is kept clear of coverage targets: the free UAVs step aside.
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      if (!stalled[i] || rec[i].status != VehicleStatus::assigned) continue;
+      const Vec3 from = domain_position(static_cast<int>(i)), to = to_domain(sc, cov[i].sent->position);
+      const int samples = 1 + static_cast<int>(std::ceil((to - from).norm() / (0.5 * options.target_spacing)));
+      for (int k = 0; k <= samples; ++k) fixed.push_back(from + (to - from) * (static_cast<double>(k) / samples));
+    }
     const auto targets = dispatch::resolve_separation(raw, fixed, options.target_spacing, sc.grid);
     std::vector<int> target_of(free.size());
     std::iota(target_of.begin(), target_of.end(), 0);
@@ -279,6 +296,7 @@ struct GroupSystem::Impl {
 
   void send_goal(const Goal& goal) {
     cov[static_cast<std::size_t>(goal.vehicle)].sent = goal;
+    progress.reset(static_cast<std::size_t>(goal.vehicle), now);
     out.goals.push_back(goal);
   }
 
@@ -299,6 +317,7 @@ struct GroupSystem::Impl {
   }
 
   void release(std::size_t v) {
+    stalled[v] = 0;
     rec[v].status = VehicleStatus::free;
     rec[v].event = -1;
     cov[v].has_raw_target = false;  // it starts its coverage descent where it is
@@ -317,6 +336,7 @@ struct GroupSystem::Impl {
         if (!e.served && !e.done) handling.reopen(e.event.id, static_cast<int>(v));
       }
       r.status = VehicleStatus::failed;
+      stalled[v] = 0;
       r.event = -1;
       cov[v].has_raw_target = r.has_cover_target = false;
     } else {
@@ -332,6 +352,10 @@ struct GroupSystem::Impl {
     auto& r = rec[static_cast<std::size_t>(a.vehicle)];
     if (r.status != VehicleStatus::assigned || r.event != a.event) return;
     r.status = VehicleStatus::serving;
+    if (stalled[static_cast<std::size_t>(a.vehicle)]) {
+      stalled[static_cast<std::size_t>(a.vehicle)] = 0;
+      ++stalls.resolved;
+    }
     EventRecord& e = events[static_cast<std::size_t>(r.event)];
     e.arrived.push_back(a.vehicle);
     if (!e.served && static_cast<int>(e.arrived.size()) >= e.event.uavs) {
@@ -342,6 +366,7 @@ struct GroupSystem::Impl {
   }
 
   void tick(const GroupInput& in) {
+    now = in.time;
     take_positions(in.vehicles);
     for (const Arrival& a : in.arrivals) report(a);
     const double t = in.time;
@@ -380,6 +405,15 @@ struct GroupSystem::Impl {
         send_goal(Goal{a.vehicles[k], to_flight(sc, a.slots[k]), Goal::Kind::event, a.event});
       }
       out.assignments.push_back(a);
+      free_changed = true;
+    }
+    // Progress: an assigned UAV that has come no closer to its slot for a while is stalled; the free UAVs
+    // are then re-placed clear of its way (apply_targets).
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      if (rec[i].status != VehicleStatus::assigned || !cov[i].sent) continue;
+      if (!progress.observe(i, t, (positions[i] - cov[i].sent->position).norm())) continue;
+      if (!stalled[i]) ++stalls.detected;
+      stalled[i] = 1;
       free_changed = true;
     }
     if (free_changed)
@@ -435,6 +469,7 @@ std::uint64_t GroupSystem::regions_version() const { return impl_->regions_versi
 bool GroupSystem::recovering() const { return impl_->descent_active; }
 double GroupSystem::coverage_bound() const { return impl_->bound; }
 GroupTimes GroupSystem::times() const { return impl_->times; }
+StallCounts GroupSystem::stalls() const { return impl_->stalls; }
 
 ResponsibilityRegions GroupSystem::regions() const {
   const Impl& m = *impl_;

@@ -89,6 +89,13 @@ struct GroupTimes {
   double dispatch = 0.0;     // Event Handling: travel fields, slot assignment
 };
 
+// UAVs on their way to a slot that stopped making progress (the liveness watch), and how many of them
+// reached their slot after the Group System cleared their way.
+struct StallCounts {
+  int detected = 0;
+  int resolved = 0;
+};
+
 class GroupSystem {
  public:
   GroupSystem(const Scenario& scenario, const GroupOptions& options);
@@ -129,6 +136,7 @@ class GroupSystem {
   // optimal positions, divided by the total event rate: the expected waiting time of an ideal free fleet.
   double coverage_bound() const;
   GroupTimes times() const;
+  StallCounts stalls() const;
 
  private:
   struct Impl;

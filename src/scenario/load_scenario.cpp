@@ -178,6 +178,7 @@ class ScenarioParser {
     parse_demand(r_.require(root, "", "demand"), sc);
     if (const Node* n = root.find("cost")) parse_cost(*n, sc);
     if (const Node* n = root.find("vehicle")) parse_vehicle(*n, sc);
+    if (count_node_) draw_starts(*count_node_, sc);
     if (const Node* n = root.find("paths")) parse_paths(*n, sc);
     if (const Node* n = root.find("events")) parse_events(*n, sc);
     if (const Node* n = root.find("failures")) parse_failures(*n, sc);
@@ -267,27 +268,67 @@ class ScenarioParser {
     if (sc.grid.free_count() == 0) r_.fail(node, path, "every cell of the domain is blocked");
   }
 
+  // fleet.count's starts (scenario.md, normative): drawn from the seed in free cells, each at least one
+  // separation from every start before it: a uniformly random free cell, then a uniform point in it,
+  // redrawn while it is too close; when random draws keep failing, the first fitting free cell centre in
+  // a random order. Too many to fit is an error.
+  void draw_starts(const Node& count, Scenario& sc) {
+    std::vector<std::size_t> free_cells;
+    for (std::size_t j = 0; j < sc.grid.size(); ++j)
+      if (!sc.grid.blocked(j)) free_cells.push_back(j);
+    Rng rng = Rng(sc.seed).split(0x5741525453ull);  // "STARTS"
+    const double separation = sc.vehicle.separation;
+    std::vector<Vec3> placed;
+    auto fits = [&](const Vec3& p) {
+      if (!sc.is_free(p)) return false;
+      for (const Vec3& q : placed)
+        if ((p - q).norm() < separation) return false;
+      return true;
+    };
+    for (auto& v : sc.vehicles) {
+      bool done = false;
+      for (int attempt = 0; attempt < 200 && !done; ++attempt) {
+        const std::size_t cell = free_cells[rng.below(free_cells.size())];
+        Vec3 c = sc.grid.centre(cell);
+        for (int d = 0; d < sc.domain.dims; ++d) c[d] += (rng.uniform() - 0.5) * sc.grid.cell_size(d);
+        if (fits(c)) {
+          v.start = c;
+          done = true;
+        }
+      }
+      if (!done) {
+        std::vector<std::size_t> order = free_cells;
+        for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
+        for (std::size_t cell : order)
+          if (fits(sc.grid.centre(cell))) {
+            v.start = sc.grid.centre(cell);
+            done = true;
+            break;
+          }
+      }
+      if (!done)
+        r_.fail(count, "fleet.count",
+                fmt::format("{} vehicles do not fit in the free part of the domain {} m apart (vehicle.separation); "
+                            "{} did",
+                            sc.vehicles.size(), separation, placed.size()));
+      placed.push_back(v.start);
+    }
+  }
+
   void parse_fleet(const Node& node, Scenario& sc) {
     r_.keys(node, "fleet", {"vehicles", "count"});
     const Node* list = node.find("vehicles");
     const Node* count = node.find("count");
     if ((list != nullptr) == (count != nullptr)) r_.fail(node, "fleet", "give exactly one of 'vehicles' or 'count'");
     if (count) {
-      long n = r_.integer(*count, "fleet.count", 1, kMaxVehicles);
-      // Starts drawn from the seed: a uniformly random free cell, then a uniform point inside it.
-      std::vector<std::size_t> free_cells;
-      for (std::size_t j = 0; j < sc.grid.size(); ++j)
-        if (!sc.grid.blocked(j)) free_cells.push_back(j);
-      Rng rng = Rng(sc.seed).split(0x5741525453ull);  // "STARTS"
+      // The starts are drawn once the vehicle block (its separation) is known: draw_starts().
+      const long n = r_.integer(*count, "fleet.count", 1, kMaxVehicles);
       for (long i = 0; i < n; ++i) {
         VehicleSpec v;
         v.id = fmt::format("uav{}", i + 1);
-        std::size_t cell = free_cells[rng.below(free_cells.size())];
-        Vec3 c = sc.grid.centre(cell);
-        for (int d = 0; d < sc.domain.dims; ++d) c[d] += (rng.uniform() - 0.5) * sc.grid.cell_size(d);
-        v.start = c;
         sc.vehicles.push_back(v);
       }
+      count_node_ = count;
       return;
     }
     r_.expect(*list, Node::Kind::sequence, "fleet.vehicles");
@@ -553,6 +594,7 @@ class ScenarioParser {
   }
 
   Reader r_;
+  const Node* count_node_ = nullptr;  // fleet.count, when the starts are drawn
   const std::string& file_;
   std::filesystem::path base_;
 };

@@ -346,6 +346,8 @@ MissionMetrics Mission::metrics() const {
   out.min_separation = std::isfinite(m.meter.min_separation()) ? m.meter.min_separation() : 0.0;
   out.separation_violations = m.meter.separation_violations();
   out.distance_flown = m.meter.distance_flown();
+  out.stalls = m.group.stalls().detected;
+  out.stalls_resolved = m.group.stalls().resolved;
   out.real_time_factor = m.times.total > 0.0 ? m.now() / m.times.total : 0.0;
   return out;
 }

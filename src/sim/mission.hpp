@@ -55,6 +55,8 @@ struct MissionMetrics {
   double min_separation = 0.0;    // smallest centre-to-centre distance seen so far (m)
   int separation_violations = 0;
   double distance_flown = 0.0;
+  int stalls = 0;           // UAVs on their way to a slot that made no progress for a while
+  int stalls_resolved = 0;  // of them, those that reached their slot afterwards
   double real_time_factor = 0.0;  // simulated seconds per wall second, so far
 };
 
