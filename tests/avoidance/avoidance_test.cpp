@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -39,7 +40,6 @@ TEST(NeighbourGrid, SameNeighboursAsBruteForce) {
 // The barrier condition each filtered command must meet, recomputed here from its definition; and
 // vehicles placed far from all others, whose set-points must pass unchanged.
 TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
-  Rng rng(21);
   AvoidanceConfig config;
   SafetyFilter filter(config);
   const double gamma = config.barrier_gain, safety = config.separation + config.margin;
@@ -51,6 +51,10 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
   int barrier_checked = 0;  // commands the barrier replaced, checked against max_speed
   int far_checked = 0;      // vehicles beyond every range, checked unchanged
   for (int trial = 0; trial < 50; ++trial) {
+    // One seed per trial: a failure names the seed that regenerates its input alone.
+    const std::uint64_t seed = 21000 + static_cast<std::uint64_t>(trial);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(seed);
     std::vector<VehicleState> states(12);
     std::vector<Setpoint> setpoints(12);
     for (std::size_t i = 0; i < states.size(); ++i) {
@@ -145,12 +149,15 @@ TEST(SafetyFilter, APassiveNeighbourIsAvoidedAlone) {
 // condition against its 16 nearest neighbours (by distance, ties by index), recomputed here by brute
 // force, which checks the filter's neighbour selection as well as its projection.
 TEST(SafetyFilter, DenseCrowdCommandsMeetTheBarrierConditionAgainstTheSixteenNearest) {
-  Rng rng(5);
   AvoidanceConfig config;
   SafetyFilter filter(config);
   const double gamma = config.barrier_gain, safety = config.separation + config.margin;
   int selections = 0;  // vehicles with more than 16 others within the filter's reach
   for (int trial = 0; trial < 20; ++trial) {
+    // One seed per trial: a failure names the seed that regenerates its input alone.
+    const std::uint64_t seed = 5000 + static_cast<std::uint64_t>(trial);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(seed);
     std::vector<VehicleState> states;
     std::vector<Setpoint> setpoints;
     while (states.size() < 36) {

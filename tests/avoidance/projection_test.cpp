@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -43,10 +44,13 @@ std::string describe(const ef::Vec3& nominal, const std::vector<ef::Vec3>& norma
 }  // namespace
 
 TEST(Projection, MatchesAConvergedHildrethSolveOnRandomFeasibleProblems) {
-  ef::Rng rng(11);
   int compared = 0;      // problems with a converged reference, compared
   int several_bind = 0;  // of those, with two or more constraints binding at the optimum
   for (int trial = 0; trial < 400; ++trial) {
+    // One seed per trial: a failure names the seed that regenerates its input alone.
+    const std::uint64_t seed = 11000 + static_cast<std::uint64_t>(trial);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ef::Rng rng(seed);
     const std::size_t m = 1 + rng.below(16);  // up to the filter's 16 constraints
     std::vector<ef::Vec3> normals;
     std::vector<double> bounds;

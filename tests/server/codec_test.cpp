@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
+#include <string>
 
 #include "core/rng.hpp"
 #include "server/codec.hpp"
@@ -12,8 +14,11 @@ namespace ef::server {
 namespace {
 
 TEST(RunLength, RoundTripsAndIsCanonical) {
-  Rng rng(11);
   for (int trial = 0; trial < 200; ++trial) {
+    // One seed per trial: a failure names the seed that regenerates its input alone.
+    const std::uint64_t seed = 11000 + static_cast<std::uint64_t>(trial);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(seed);
     const std::size_t size = rng.below(400);
     std::vector<std::int32_t> cells(size);
     // Long runs, as regions have, plus some noise.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/grid_graph.hpp"
 #include "group/coverage/coverage_problem.hpp"
 
 namespace ef::dispatch {
@@ -75,21 +76,11 @@ double smallest_gap(const std::vector<Vec3>& targets, const std::vector<Vec3>& f
 
 namespace {
 
-// The centre of the free cell nearest to p (p itself when already free).
+// The centre of the free cell nearest to p (p itself when already free): the grid graph's rule.
 Vec3 nearest_free(const Grid& grid, const Vec3& p) {
   if (free_point(grid, p)) return p;
-  Vec3 best = p;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    if (grid.blocked(i)) continue;
-    const Vec3 c = grid.centre(i);
-    const double d = (c - p).squaredNorm();
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  return best;
+  const std::size_t c = nearest_free_cell(grid, p);
+  return c < grid.size() ? grid.centre(c) : p;
 }
 
 Vec3 split_direction(std::size_t i, std::size_t j, int dims) {
