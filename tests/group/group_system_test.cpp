@@ -163,3 +163,49 @@ TEST(GroupSystem, EventsOutsideTheDomainAreRejectedWithAReason) {
   EXPECT_FALSE(group.events()[static_cast<std::size_t>(id)].reason.empty());
   EXPECT_EQ(group.queued(), 0u);
 }
+
+// A stall: an assigned UAV that stays put is reported after the monitor's stall time, and the free UAVs'
+// coverage targets are then kept clear of its way (a target-spacing corridor to its slot).
+TEST(GroupSystem, AStalledUavIsReportedAndTheFreeUavsClearItsWay) {
+  const Scenario sc = scenario();
+  GroupOptions options;
+  options.target_spacing = 1.0;
+  GroupSystem group(sc, options);
+  // Vehicle 0 is nearest the event; the free UAVs' targets spread over the domain, one of them in its way.
+  std::vector<Vec3> at = {{5.0, 5.0, 1}, {0.5, 0.5, 1}, {9.5, 0.5, 1}, {0.5, 9.5, 1}};
+  (void)group.start(states_at(at));
+  const Vec3 site(9.5, 9.5, 0);
+  const int id = group.add_event(Event{-1, 1.0, site, 1});
+  auto corridor_gap = [&]() {
+    // The smallest distance from a free UAV's target to the segment from vehicle 0 to the site.
+    const Vec3 a = to_domain(sc, at[0]), b = site;
+    double gap = 1e9;
+    for (std::size_t v = 1; v < at.size(); ++v) {
+      const auto& r = group.vehicles()[v];
+      if (r.status != VehicleStatus::free || !r.has_cover_target) continue;
+      const double s = std::clamp((r.cover_target - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      gap = std::min(gap, (r.cover_target - (a + s * (b - a))).norm());
+    }
+    return gap;
+  };
+  double t = 1.0;
+  auto out = group.tick(GroupInput{t, states_at(at), {}});
+  ASSERT_EQ(out.assignments.size(), 1u);
+  ASSERT_EQ(out.assignments[0].vehicles, std::vector<int>{0}) << "the UAV nearest the site";
+  const double before = corridor_gap();
+  EXPECT_LT(before, options.target_spacing) << "the geometry must put a free target in the way";
+  int ticks_to_stall = 0;
+  while (group.stalls().detected == 0 && ticks_to_stall < 200) {
+    t += 0.1;
+    ++ticks_to_stall;
+    (void)group.tick(GroupInput{t, states_at(at), {}});
+  }
+  EXPECT_EQ(group.stalls().detected, 1);
+  EXPECT_NEAR(ticks_to_stall * 0.1, 8.0, 0.11) << "the monitor's stall time";
+  // The re-coverage runs in batches over the next ticks; then the corridor is clear.
+  for (int k = 0; k < 10; ++k) (void)group.tick(GroupInput{t += 0.1, states_at(at), {}});
+  EXPECT_GE(corridor_gap(), options.target_spacing - 1e-6) << "before the stall: " << before;
+  // It arrives: the stall counts as resolved.
+  group.report(Arrival{0, id, t, to_flight(sc, site)});
+  EXPECT_EQ(group.stalls().resolved, 1);
+}
