@@ -241,5 +241,31 @@ TEST(PathFollower, FollowsACircleAndStopsAtTheEnd) {
   EXPECT_GT(fastest, velocity_profile(1.0, config.profile) - 0.05);
 }
 
+// A UAV that overshot a sharp turn (past the end of the first segment, behind the start of the second):
+// the follower must bring it back to the path and to the end, never send it on along the old direction.
+// Before the fix it flew off at constant speed (the mission campaign's long seed 3: 11 m outside).
+TEST(PathFollower, AnOvershootAtASharpTurnComesBackToThePath) {
+  const std::vector<Vec3> path = {{2.14, -2.58, 1.0}, {2.03, -0.79, 1.0}, {2.30, -0.88, 1.0}};
+  for (const Vec3& start : {Vec3(1.88, -0.45, 1.0), Vec3(2.0, -0.5, 1.0), Vec3(1.7, -0.3, 1.0)}) {
+    FollowerConfig config;
+    PathFollower follower(path, config);
+    StandIn vehicle{start, Vec3(-0.05, 0.76, 0.0)};  // still moving along the first segment
+    VehicleState state;
+    Setpoint held;
+    double farthest = 0.0;
+    for (int k = 0; k < 30000 && !(follower.finished() && vehicle.velocity.norm() < 1e-3); ++k) {
+      state.time = 0.001 * k;
+      state.position = vehicle.position;
+      state.velocity = vehicle.velocity;
+      if (k % 10 == 0) held = follower.update(state);
+      vehicle.step(held, 0.001);
+      farthest = std::max(farthest, cross_track_error(path, false, vehicle.position));
+    }
+    EXPECT_TRUE(follower.finished()) << "from " << start.transpose();
+    EXPECT_LT((vehicle.position - path.back()).norm(), 0.1) << "from " << start.transpose();
+    EXPECT_LT(farthest, 1.0) << "from " << start.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace ef::following

@@ -134,6 +134,10 @@ Setpoint PathFollower::update(const VehicleState& state) {
   std::size_t local = i;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t k = i >= 4 ? i - 4 : 0; k <= i; ++k) {
+    // A segment behind the current one counts only while the vehicle is alongside it: one the vehicle
+    // has passed the end of would send it on along its old direction, away from the path (a runaway
+    // found by the mission campaign: a UAV that overshot a turn flew off at constant speed).
+    if (k < i && tangent(k).dot(p - waypoints_[k + 1]) >= 0.0) continue;
     const double d = point_segment_distance(waypoints_[k], waypoints_[k + 1], p);
     if (d < nearest) {
       nearest = d;
