@@ -44,4 +44,5 @@ ef_test(io         ef_io ef_core)
 ef_test(group      ef_group ef_dispatch ef_core)
 ef_test(sim        ef_sim)
 ef_test(cli        ef_core)   # end-to-end: runs the real eventfleet binary
+ef_test(campaign   ef_sim ef_core)   # randomized missions against the invariants (docs/campaign.md)
 include(${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake OPTIONAL)  # the ground station (issue 6)
