@@ -4,7 +4,7 @@
 // `eventfleet run campaign-failure-SEED.yaml` replays.
 //
 // Sizes (environment):
-//   EVENTFLEET_CAMPAIGN_SEEDS  how many seeds (default: 150 in an optimised build, 8 without NDEBUG,
+//   EVENTFLEET_CAMPAIGN_SEEDS  how many seeds (default: 300 in an optimised build, 8 without NDEBUG,
 //                              e.g. the Debug+ASan build of scripts/test.sh)
 //   EVENTFLEET_CAMPAIGN_FIRST  the first seed (default 1)
 //   EVENTFLEET_CAMPAIGN_SIZE   ci (default: 2-5 vehicles, 30-45 s) or long (2-30 vehicles, 30-120 s)
@@ -35,7 +35,7 @@ using namespace ef::campaign;
 namespace {
 
 #ifdef NDEBUG
-constexpr int kDefaultSeeds = 150;
+constexpr int kDefaultSeeds = 300;
 constexpr double kDefaultWall = 120.0;
 #else
 constexpr int kDefaultSeeds = 8;

@@ -179,14 +179,19 @@ std::vector<Violation> check_bounds(const Scenario& sc, const MissionOutput& out
   std::vector<Violation> v;
   const auto& d = sc.domain;
   int outside = 0, inside_box = 0;
-  std::string first_outside, deepest;
-  double depth = 0.0;
+  std::string first_outside, farthest, deepest;
+  double depth = 0.0, farthest_by = 0.0;
   for (const auto& s : out.trajectory) {
     const Vec3& p = s.position;
     const double eps = 1e-9;
-    if (p[0] < d.lo[0] - eps || p[0] > d.hi[0] + eps || p[1] < d.lo[1] - eps || p[1] > d.hi[1] + eps) {
+    const double out_by = std::max({d.lo[0] - p[0], p[0] - d.hi[0], d.lo[1] - p[1], p[1] - d.hi[1]});
+    if (out_by > eps) {
       if (outside++ == 0)
         first_outside = fmt::format("{} at [{:.4f}, {:.4f}], t = {:.2f} s", vehicle_name(sc, s.vehicle), p[0], p[1], s.time);
+      if (out_by > farthest_by) {
+        farthest_by = out_by;
+        farthest = fmt::format("{} at [{:.4f}, {:.4f}], t = {:.2f} s, {:.4f} m out", vehicle_name(sc, s.vehicle), p[0], p[1], s.time, out_by);
+      }
     }
     for (const auto& b : d.obstacles) {
       if (!(p[0] > b.min[0] && p[0] < b.max[0] && p[1] > b.min[1] && p[1] < b.max[1])) continue;
@@ -199,7 +204,9 @@ std::vector<Violation> check_bounds(const Scenario& sc, const MissionOutput& out
       }
     }
   }
-  if (outside) v.push_back({"bounds", fmt::format("{} samples outside the domain; the first: {}", outside, first_outside)});
+  if (outside)
+    v.push_back({"bounds", fmt::format("{} samples outside the domain [{}, {}]x[{}, {}]; the first: {}; the farthest: {}", outside, d.lo[0],
+                                       d.hi[0], d.lo[1], d.hi[1], first_outside, farthest)});
   if (inside_box) v.push_back({"obstacle", fmt::format("{} samples inside an obstacle; the deepest: {}", inside_box, deepest)});
   return v;
 }

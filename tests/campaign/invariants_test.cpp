@@ -34,7 +34,7 @@ duration: 10
 
 Scenario scenario() { return parse_scenario(kScenario, "invariants_test.yaml", "."); }
 
-// Three vehicles hovering 1 m apart from t = 0 to 10 s; uav3 fails at 5 s. Event 0 (m = 2) at [1, 1] is
+// Three vehicles hovering apart from t = 0 to 10 s; uav3 fails at 5 s. Event 0 (m = 2) at [1, 1] is
 // served at t = 3 s by uav1 and uav2, which sit on its ring then; event 1 (m = 1) is still open at the end.
 MissionOutput clean() {
   MissionOutput out;
