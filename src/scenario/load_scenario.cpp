@@ -3,6 +3,7 @@
 #include "scenario/load_scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -270,8 +271,8 @@ class ScenarioParser {
 
   // fleet.count's starts (scenario.md, normative): drawn from the seed in free cells, each at least one
   // separation from every start before it: a uniformly random free cell, then a uniform point in it,
-  // redrawn while it is too close; when random draws keep failing, the first fitting free cell centre in
-  // a random order. Too many to fit is an error.
+  // redrawn while it is too close; when random draws keep failing (the domain is crowded), the free
+  // points of a square lattice one separation apart, randomly shifted. Too many to fit even so is an error.
   void draw_starts(const Node& count, Scenario& sc) {
     std::vector<std::size_t> free_cells;
     for (std::size_t j = 0; j < sc.grid.size(); ++j)
@@ -285,6 +286,9 @@ class ScenarioParser {
         if ((p - q).norm() < separation) return false;
       return true;
     };
+    // Random draws first; where the domain is too crowded for them (random sequential placement jams
+    // at about half the densest packing), the lattice below.
+    bool random_ok = true;
     for (auto& v : sc.vehicles) {
       bool done = false;
       for (int attempt = 0; attempt < 200 && !done; ++attempt) {
@@ -297,22 +301,42 @@ class ScenarioParser {
         }
       }
       if (!done) {
-        std::vector<std::size_t> order = free_cells;
-        for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[rng.below(k)]);
-        for (std::size_t cell : order)
-          if (fits(sc.grid.centre(cell))) {
-            v.start = sc.grid.centre(cell);
-            done = true;
-            break;
-          }
+        random_ok = false;
+        break;
       }
-      if (!done)
-        r_.fail(count, "fleet.count",
-                fmt::format("{} vehicles do not fit in the free part of the domain {} m apart (vehicle.separation); "
-                            "{} did",
-                            sc.vehicles.size(), separation, placed.size()));
       placed.push_back(v.start);
     }
+    if (random_ok) return;
+    // A square lattice one separation apart, shifted by a random offset (the best of 16 draws): every
+    // pair of its points keeps the separation; its free points, in a random order, are the starts.
+    std::vector<Vec3> best;
+    const double pitch = separation * (1.0 + 1e-9);  // never a hair below the separation after rounding
+    for (int draw = 0; draw < 16 && best.size() < sc.vehicles.size(); ++draw) {
+      std::array<double, 3> offset{0, 0, 0};
+      std::array<int, 3> count_per{1, 1, 1};
+      for (int d = 0; d < sc.domain.dims; ++d) {
+        const auto k = static_cast<std::size_t>(d);
+        offset[k] = sc.grid.lo()[k] + rng.uniform() * (sc.grid.hi()[k] - sc.grid.lo()[k] >= pitch ? pitch : 0.0);
+        count_per[k] = std::max(0, static_cast<int>(std::floor((sc.grid.hi()[k] - offset[k]) / pitch)) + 1);
+      }
+      std::vector<Vec3> lattice;
+      for (int a = 0; a < count_per[0]; ++a)
+        for (int b = 0; b < count_per[1]; ++b)
+          for (int c = 0; c < count_per[2]; ++c) {
+            Vec3 p = Vec3::Zero();
+            const int index[3] = {a, b, c};
+            for (int d = 0; d < sc.domain.dims; ++d) p[d] = offset[static_cast<std::size_t>(d)] + index[d] * pitch;
+            if (sc.grid.contains(p) && sc.is_free(p)) lattice.push_back(p);
+          }
+      if (lattice.size() > best.size()) best = std::move(lattice);
+    }
+    if (best.size() < sc.vehicles.size())
+      r_.fail(count, "fleet.count",
+              fmt::format("{} vehicles do not fit in the free part of the domain {} m apart (vehicle.separation); "
+                          "at most {} were placed",
+                          sc.vehicles.size(), separation, std::max(best.size(), placed.size())));
+    for (std::size_t k = best.size(); k > 1; --k) std::swap(best[k - 1], best[rng.below(k)]);
+    for (std::size_t k = 0; k < sc.vehicles.size(); ++k) sc.vehicles[k].start = best[k];
   }
 
   void parse_fleet(const Node& node, Scenario& sc) {

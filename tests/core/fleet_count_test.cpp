@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
+#include <string>
+
 #include "core/error.hpp"
 #include "scenario/load_scenario.hpp"
 
@@ -37,6 +40,21 @@ TEST(FleetCount, StartsKeepTheSeparationAndStayFree) {
       for (std::size_t j = i + 1; j < sc.vehicles.size(); ++j)
         ASSERT_GE((sc.vehicles[i].start - sc.vehicles[j].start).norm(), 0.5)
             << "count " << count << ": " << sc.vehicles[i].id << " and " << sc.vehicles[j].id;
+    }
+  }
+}
+
+TEST(FleetCount, ACrowdedDomainStillFitsWhatALatticeHolds) {
+  // 60 starts in 4 m x 4 m: random draws jam at about 45, a lattice 0.5 m apart holds up to 81.
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    std::string text = scenario_text(60, 4.0);
+    text.replace(text.find("seed: 60"), 8, "seed: " + std::to_string(seed));
+    const Scenario sc = parse_scenario(text, "crowded.yaml", ".");
+    ASSERT_EQ(sc.vehicles.size(), 60u);
+    for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+      EXPECT_TRUE(sc.is_free(sc.vehicles[i].start));
+      for (std::size_t j = i + 1; j < sc.vehicles.size(); ++j)
+        ASSERT_GE((sc.vehicles[i].start - sc.vehicles[j].start).norm(), 0.5) << "seed " << seed;
     }
   }
 }
