@@ -175,13 +175,11 @@ int plan_movingai(const std::string& map_file, const std::string& scen_file, boo
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // A mismatch differs from the file's optimal length by more than the file's rounding allows: half a
-  // unit in the last decimal written, plus 1e-9 (cli.md).
-  // The benchmark files' lengths were themselves summed in single precision and can miss the exact
-  // length by up to about 1.2e-8 of it (measured on the shared sample); `beyond_file_precision` counts
-  // the queries that differ by more than the rounding plus 2e-8 of the length as well.
+  // A mismatch differs from the file's optimal length by more than the file's precision allows (cli.md,
+  // ruled 2026-12-16): half a unit in the last decimal written, plus 1e-9, plus 2e-8 of the length, which
+  // admits the benchmark's own arithmetic (its lengths fall short of the exact a + b sqrt(2) by up to about
+  // 1e-7 on long paths) and is still far below the gap between two octile lengths of different step counts.
   nlohmann::json lengths_json = nlohmann::json::array(), mismatches = nlohmann::json::array();
-  std::size_t beyond_file_precision = 0;
   double total = 0.0, worst = 0.0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const ScenQuery& q = queries[i];
@@ -192,23 +190,18 @@ int plan_movingai(const std::string& map_file, const std::string& scen_file, boo
     } else {
       lengths_json.push_back(nullptr);
     }
-    if (!lengths[i] || std::abs(*lengths[i] - q.optimal_length) > q.rounding + 1e-9)
+    if (!lengths[i] || std::abs(*lengths[i] - q.optimal_length) > q.rounding + 1e-9 + 2e-8 * q.optimal_length)
       mismatches.push_back({{"query", i}, {"expected", q.optimal_length},
                             {"planned", lengths[i] ? nlohmann::json(*lengths[i]) : nlohmann::json(nullptr)}});
-    if (!lengths[i] || std::abs(*lengths[i] - q.optimal_length) > q.rounding + 1e-9 + 2e-8 * q.optimal_length)
-      ++beyond_file_precision;
   }
   if (json) {
-    nlohmann::json out{{"queries", queries.size()}, {"lengths", lengths_json},   {"mismatches", mismatches},
-                       {"total_length", total},     {"seconds", seconds},         {"max_difference", worst},
-                       {"beyond_file_precision", beyond_file_precision}};
+    nlohmann::json out{{"queries", queries.size()}, {"lengths", lengths_json}, {"mismatches", mismatches},
+                       {"total_length", total},     {"seconds", seconds},       {"max_difference", worst}};
     std::cout << out.dump() << "\n";
     return 0;
   }
-  std::cout << fmt::format("{} queries on {} ({} x {}), {} mismatches ({} beyond the file's own precision), total length "
-                           "{:.6f}, largest difference {:.3g}\n",
-                           queries.size(), map_file, map.width, map.height, mismatches.size(), beyond_file_precision, total,
-                           worst);
+  std::cout << fmt::format("{} queries on {} ({} x {}), {} mismatches, total length {:.6f}, largest difference {:.3g}\n",
+                           queries.size(), map_file, map.width, map.height, mismatches.size(), total, worst);
   std::cout << fmt::format("planning time {:.6f} s ({:.2f} us per query)\n", seconds,
                            queries.empty() ? 0.0 : 1e6 * seconds / static_cast<double>(queries.size()));
   for (const auto& m : mismatches)

@@ -16,6 +16,7 @@
 
 #include "core/movingai.hpp"
 #include "individual/planning/grid_planner.hpp"
+#include "reference.hpp"
 
 namespace ef::planning {
 namespace {
@@ -23,10 +24,21 @@ namespace {
 namespace fs = std::filesystem;
 
 #ifdef NDEBUG
-constexpr std::size_t kEvery = 1, kEveryAstar = 200;
+constexpr std::size_t kEvery = 1, kEveryAstar = 200, kEveryDijkstra = 200;
 #else
-constexpr std::size_t kEvery = 16, kEveryAstar = 800;
+constexpr std::size_t kEvery = 16, kEveryAstar = 800, kEveryDijkstra = 3200;
 #endif
+
+// True when `length` is a + b sqrt(2) for whole numbers a, b >= 0, to `tolerance`: the length of an
+// 8-connected path of unit cells, as an exact octile length.
+bool is_octile_length(double length, double tolerance) {
+  const double root2 = std::sqrt(2.0);
+  for (long b = 0; b * root2 <= length + tolerance; ++b) {
+    const double a = std::round(length - b * root2);
+    if (a >= 0.0 && std::abs(a + b * root2 - length) <= tolerance) return true;
+  }
+  return false;
+}
 
 struct BenchmarkFile {
   fs::path map, scen;
@@ -51,7 +63,7 @@ std::vector<BenchmarkFile> benchmark_files() {
 TEST(MovingAi, EveryQueryMatchesTheOptimalLength) {
   const auto files = benchmark_files();
   if (files.empty()) GTEST_SKIP() << "Moving AI data not found under " << EVENTFLEET_SHARED_DATA << "/movingai";
-  std::size_t checked = 0;
+  std::size_t checked = 0, dijkstra_checked = 0;
   for (const auto& file : files) {
     SCOPED_TRACE(file.scen.string());
     const MovingAiMap map = read_movingai_map(file.map);
@@ -68,6 +80,13 @@ TEST(MovingAi, EveryQueryMatchesTheOptimalLength) {
       const auto length = planner.path_length(start, goal);
       ASSERT_TRUE(length.has_value()) << "query " << i;
       EXPECT_NEAR(*length, q.optimal_length, tolerance) << "query " << i;
+      EXPECT_TRUE(is_octile_length(*length, 1e-9)) << "query " << i << ": " << *length;
+      if (i % kEveryDijkstra == 0) {
+        const Grid grid = grid_from_movingai(map);
+        const auto distances = test::dijkstra(grid, {q.start_x, q.start_y, 0});
+        EXPECT_NEAR(distances[grid.index(q.goal_x, q.goal_y, 0)], *length, 1e-9) << "Dijkstra, query " << i;
+        ++dijkstra_checked;
+      }
       if (i % kEveryAstar == 0) {
         const auto astar = planner.path_length(start, goal, SearchKind::astar);
         ASSERT_TRUE(astar.has_value());
@@ -77,6 +96,7 @@ TEST(MovingAi, EveryQueryMatchesTheOptimalLength) {
     }
   }
   EXPECT_GT(checked, 0u);
+  EXPECT_GT(dijkstra_checked, 0u);
 }
 
 }  // namespace

@@ -63,6 +63,40 @@ TEST(PlanCli, MovingAiModeReportsEveryQuery) {
   EXPECT_GE(doc.at("seconds").get<double>(), 0.0);
 }
 
+// The normative rule of cli.md (ruled 2026-12-16) on every shared benchmark file: `mismatches` is empty.
+// Release builds run every file (14 449 queries); Debug and sanitizer builds, about 20 times slower, the
+// smallest one.
+TEST(PlanCli, MismatchesAreEmptyOnEveryBenchmarkFile) {
+  if (!fs::is_directory(kData / "maps")) GTEST_SKIP() << "Moving AI data not found under " << kData;
+  std::vector<std::pair<fs::path, fs::path>> files;
+  for (const auto& set : fs::directory_iterator(kData / "maps"))
+    for (const auto& map : fs::directory_iterator(set.path())) {
+      const fs::path scen = kData / "scen" / set.path().filename() / (map.path().filename().string() + ".scen");
+      if (fs::exists(scen)) files.emplace_back(map.path(), scen);
+    }
+  for (const auto& entry : fs::directory_iterator(kData / "mapf"))
+    if (entry.path().extension() == ".scen") files.emplace_back(kData / "mapf" / "random-32-32-20.map", entry.path());
+  std::sort(files.begin(), files.end());
+#ifndef NDEBUG
+  files.erase(std::remove_if(files.begin(), files.end(),
+                             [](const auto& f) { return f.second.filename() != "arena.map.scen"; }),
+              files.end());
+#endif
+  ASSERT_FALSE(files.empty());
+  std::size_t queries = 0;
+  for (const auto& [map, scen] : files) {
+    const CliRun r = run("plan --map " + map.string() + " --scen " + scen.string() + " --json");
+    ASSERT_EQ(r.status, 0) << scen;
+    const auto doc = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(doc.at("mismatches").empty()) << scen << ": " << doc.at("mismatches").dump();
+    EXPECT_FALSE(doc.contains("beyond_file_precision")) << "one key, one meaning";
+    queries += doc.at("queries").get<std::size_t>();
+  }
+#ifdef NDEBUG
+  EXPECT_EQ(queries, 14449u) << "every query of the shared files";
+#endif
+}
+
 TEST(PlanCli, MovingAiModeBadInputExitsTwo) {
   const fs::path map = kData / "maps/dao/arena.map", other = kData / "scen/dao/den312d.map.scen";
   if (!fs::exists(map) || !fs::exists(other)) GTEST_SKIP() << "Moving AI data not found under " << kData;
