@@ -39,6 +39,16 @@ constexpr int kMaxBatches = 4;    // then the targets are final until the free s
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// Policy lloyd's one density: every level's phi summed per cell (the problem unchanged with one level).
+coverage::CoverageProblem summed_demand(coverage::CoverageProblem problem) {
+  if (problem.levels() <= 1) return problem;
+  std::vector<double> sum(problem.grid.size(), 0.0);
+  for (const auto& level : problem.density)
+    for (std::size_t j = 0; j < sum.size(); ++j) sum[j] += level[j];
+  problem.density = {sum};
+  return problem;
+}
+
 // What the Group System keeps of each vehicle beyond its public record.
 struct CoverageState {
   bool has_raw_target = false;
@@ -91,13 +101,7 @@ struct GroupSystem::Impl {
     positions.assign(sc.vehicles.size(), Vec3::Zero());
     full_problem = coverage::make_coverage_problem(sc);
     coarse_problem = coverage::coarsen(full_problem, coverage::kRecoverageCells);
-    lloyd_problem = coarse_problem;
-    if (coarse_problem.levels() > 1) {
-      std::vector<double> sum(coarse_problem.grid.size(), 0.0);
-      for (const auto& level : coarse_problem.density)
-        for (std::size_t j = 0; j < sum.size(); ++j) sum[j] += level[j];
-      lloyd_problem.density = {sum};
-    }
+    lloyd_problem = summed_demand(coarse_problem);
     level_problems.resize(static_cast<std::size_t>(full_problem.levels()) + 1);
   }
 
@@ -491,12 +495,7 @@ ResponsibilityRegions GroupSystem::regions() const {
   problem.speeds.clear();
   if (problem.cost == CostKind::travel_time)
     for (int v : free) problem.speeds.push_back(m.sc.vehicles[static_cast<std::size_t>(v)].speed);
-  if (m.options.policy == CoveragePolicy::lloyd && problem.levels() > 1) {
-    std::vector<double> sum(problem.grid.size(), 0.0);
-    for (const auto& level : problem.density)
-      for (std::size_t j = 0; j < sum.size(); ++j) sum[j] += level[j];
-    problem.density = {sum};
-  }
+  if (m.options.policy == CoveragePolicy::lloyd) problem = summed_demand(std::move(problem));
   const int levels = std::min(problem.levels(), static_cast<int>(free.size()));
   problem = coverage::restrict_levels(problem, levels);
   const auto z = coverage::responsibility_regions(problem, targets);
