@@ -62,6 +62,7 @@ struct CoverageState {
 struct GroupSystem::Impl {
   Scenario sc;
   GroupOptions options;
+  FreeSpace space;  // where goals may lie: the free part of the domain, a wall clearance in
   dispatch::EventHandling handling;
   std::vector<EventRecord> events;
   std::vector<VehicleRecord> rec;
@@ -91,9 +92,12 @@ struct GroupSystem::Impl {
   Impl(const Scenario& scenario, const GroupOptions& opts)
       : sc(scenario),
         options(opts),
-        handling(sc.grid, dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
-                                                   opts.hold_partial ? dispatch::QueuePolicy::hold
-                                                                     : dispatch::QueuePolicy::wait}),
+        space(sc.grid, sc.domain.obstacles, opts.wall_clearance),
+        handling(sc.grid,
+                 dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
+                                          opts.hold_partial ? dispatch::QueuePolicy::hold : dispatch::QueuePolicy::wait,
+                                          opts.slot_spacing},
+                 space),
         progress(sc.vehicles.size()) {
     rec.resize(sc.vehicles.size());
     stalled.assign(sc.vehicles.size(), 0);
@@ -246,7 +250,7 @@ struct GroupSystem::Impl {
       const int samples = 1 + static_cast<int>(std::ceil((to - from).norm() / (0.5 * options.target_spacing)));
       for (int k = 0; k <= samples; ++k) fixed.push_back(from + (to - from) * (static_cast<double>(k) / samples));
     }
-    const auto targets = dispatch::resolve_separation(raw, fixed, options.target_spacing, sc.grid);
+    const auto targets = dispatch::resolve_separation(raw, fixed, options.target_spacing, sc.grid, 200, &space);
     std::vector<int> target_of(free.size());
     std::iota(target_of.begin(), target_of.end(), 0);
     bool uniform_speed = true;

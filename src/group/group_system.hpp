@@ -33,6 +33,14 @@ struct GroupOptions {
   // How far apart coverage targets are kept (at least vehicle.separation, ERRATA note 8). The mission
   // keeps them the avoidance's pass range apart (see docs/mission.md).
   double target_spacing = 0.5;
+  // How far every goal (slots, coverage targets) keeps from the walls: the domain's sides, blocked cells
+  // and obstacle boxes (FreeSpace::clearance; the mission passes the avoidance's wall clearance). 0: goals
+  // only lie in free cells.
+  double wall_clearance = 0.0;
+  // The distance kept between claimed slots of different events, from UAVs out of service, and between
+  // slots placed one by one (DispatchConfig::slot_spacing; 0: vehicle.separation). The mission passes the
+  // avoidance's safety distance, at which hovering UAVs rest without pushing each other away.
+  double slot_spacing = 0.0;
 };
 
 // One event as the Group System keeps it.

@@ -25,6 +25,7 @@ bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner
   const Vec3 here = state().position;
   auto path = planner.plan(here, goal.position);
   if (path.empty()) {
+    ++planning_failures_;
     follower_.reset();
     hold_ = Setpoint{};
     hold_.position = here;
@@ -37,8 +38,19 @@ bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner
 void IndividualSystem::follow(std::vector<Vec3> waypoints) { follower_.emplace(std::move(waypoints), config_.follower); }
 
 Setpoint IndividualSystem::control() {
-  if (follower_) return follower_->update(stack_.state());
-  return hold_;
+  Setpoint s = follower_ ? follower_->update(stack_.state()) : hold_;
+  if (config_.space && config_.space->bounded()) {
+    const Vec3 clamped = config_.space->clamp(s.position);
+    const Vec3 push = clamped - s.position;
+    const double length = push.norm();
+    if (length > 0.0) {
+      s.position = clamped;
+      const Vec3 out = push / length;  // away from the wall it was clamped at
+      if (const double into = s.velocity.dot(out); into < 0.0) s.velocity -= into * out;
+      if (const double into = s.acceleration.dot(out); into < 0.0) s.acceleration -= into * out;
+    }
+  }
+  return s;
 }
 
 std::optional<Arrival> IndividualSystem::arrival() const {

@@ -5,10 +5,12 @@
 // step(). It holds no scenario and no pointer into any other block.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/free_space.hpp"
 #include "core/messages.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "individual/following/path_follower.hpp"
@@ -22,6 +24,9 @@ struct IndividualConfig {
   control::ControlGains gains;         // the PID cascade
   following::FollowerConfig follower;  // the path follower and its velocity profile
   double arrival_radius = 0.1;         // vehicle.arrival_radius: at the goal within this distance (m)
+  // The walls the vehicle keeps its clearance from (shared by the fleet; null or without walls: none). The
+  // follower's reference is clamped into the clear part (FreeSpace::clamp), whatever the path says.
+  std::shared_ptr<const FreeSpace> space;
 };
 
 // The configuration the scenario's `vehicle:` block gives, with the named model and its gains.
@@ -38,8 +43,12 @@ class IndividualSystem {
   bool set_goal(const Goal& goal, planning::PathPlanner& planner);
   // A given path instead of a goal (the reference paths of `track`): follow it from its first point.
   void follow(std::vector<Vec3> waypoints);
-  // Path following at the control rate (100 Hz): the set-point for the current state.
+  // Path following at the control rate (100 Hz): the set-point for the current state, its position in the
+  // clear part of the free space (a reference that would leave it is clamped, and its motion towards the
+  // wall it was clamped at removed).
   Setpoint control();
+  // How many goals could not be planned for (the vehicle then held where it was).
+  int planning_failures() const { return planning_failures_; }
   // One 1 ms step of the flight stack (controllers + dynamics) with the (filtered) set-point.
   void step(const Setpoint& setpoint) { stack_.step(setpoint); }
 
@@ -80,6 +89,7 @@ class IndividualSystem {
   Goal goal_;
   bool has_goal_ = false;
   Setpoint hold_;
+  int planning_failures_ = 0;
 };
 
 }  // namespace ef::individual

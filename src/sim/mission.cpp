@@ -48,6 +48,8 @@ group::GroupOptions group_options(const Scenario& sc, const MissionOptions& opti
   g.policy = options.policy;
   g.hold_partial = options.hold_partial;
   g.target_spacing = std::max(sc.vehicle.separation, avoid.pass_range);
+  g.wall_clearance = avoid.wall_clearance;
+  g.slot_spacing = avoid.safety_distance();
   return g;
 }
 
@@ -62,6 +64,7 @@ std::vector<Vec3> start_positions(const Scenario& sc) {
 struct Mission::Impl {
   Scenario sc;
   MissionOptions options;
+  std::shared_ptr<const FreeSpace> space;  // the walls: the filter's wall barrier and the followers' clamp
   avoidance::SafetyFilter filter;
   group::GroupSystem group;
   std::vector<individual::IndividualSystem> uavs;
@@ -90,13 +93,16 @@ struct Mission::Impl {
   Impl(const Scenario& scenario, const MissionOptions& opts)
       : sc(scenario),
         options(opts),
-        filter(avoidance::avoidance_config(sc.vehicle)),
+        space(std::make_shared<const FreeSpace>(sc.grid, sc.domain.obstacles,
+                                                avoidance::avoidance_config(sc.vehicle).wall_clearance)),
+        filter(avoidance::avoidance_config(sc.vehicle), space),
         group(sc, group_options(sc, opts, filter.config())),
-        planner(sc.grid, flight_frame(sc.domain)),
+        planner(sc.grid, flight_frame(sc.domain), space),
         source(sc),
         meter(start_positions(sc), sc.vehicle.separation, opts.record_trajectory) {
     duration = options.duration ? options.duration : sc.duration;
-    const auto config = individual::individual_config(sc.vehicle);
+    auto config = individual::individual_config(sc.vehicle);
+    config.space = space;
     const auto starts = start_positions(sc);
     uavs.reserve(sc.vehicles.size());
     for (std::size_t i = 0; i < sc.vehicles.size(); ++i)

@@ -91,11 +91,16 @@ TEST(Campaign, RandomMissionsKeepEveryInvariant) {
   ASSERT_TRUE(size_name == "ci" || size_name == "long") << "EVENTFLEET_CAMPAIGN_SIZE: ci or long, not " << size_name;
   const GeneratorSize size = size_name == "long" ? long_size() : ci_size();
   const double wall_budget = env_number("EVENTFLEET_CAMPAIGN_WALL", kDefaultWall);
+  const std::string dump = env_string("EVENTFLEET_CAMPAIGN_DUMP", "");
   const auto t0 = std::chrono::steady_clock::now();
 
   Totals tot;
   for (std::uint64_t seed = first; seed < first + static_cast<std::uint64_t>(seeds); ++seed) {
     const std::string text = generate_mission(seed, size);
+    if (!dump.empty()) {
+      // Every seed's scenario, for `eventfleet run` (EVENTFLEET_CAMPAIGN_DUMP=DIR).
+      std::ofstream(fmt::format("{}/campaign-{}-{}.yaml", dump, size_name, seed)) << text;
+    }
     const std::string file = fmt::format("campaign-failure-{}.yaml", seed);
     std::vector<Violation> broken;
     Scenario sc;

@@ -13,8 +13,8 @@ namespace ef::dispatch {
 
 const char* to_string(QueuePolicy policy) { return policy == QueuePolicy::hold ? "hold" : "wait"; }
 
-EventHandling::EventHandling(const Grid& grid, DispatchConfig config)
-    : grid_(grid), config_(config), field_(grid) {}
+EventHandling::EventHandling(const Grid& grid, DispatchConfig config, std::optional<FreeSpace> space)
+    : grid_(grid), space_(space ? std::move(*space) : FreeSpace(grid, {}, 0.0)), config_(config), field_(grid) {}
 
 std::optional<std::string> EventHandling::check(const Event& event, int active_vehicles) const {
   for (int d = 0; d < 3; ++d)
@@ -24,7 +24,7 @@ std::optional<std::string> EventHandling::check(const Event& event, int active_v
   if (event.uavs < 1) return fmt::format("it needs {} UAVs; at least 1 is required", event.uavs);
   if (event.uavs > active_vehicles)
     return fmt::format("it needs {} UAVs but only {} are in service", event.uavs, active_vehicles);
-  if (place_slots(grid_, event.position, event.uavs, config_.separation, {}).empty())
+  if (place_slots(space_, event.position, event.uavs, config_.separation, {}).empty())
     return fmt::format("no free room for {} slots {} m apart around it", event.uavs, config_.separation);
   return std::nullopt;
 }
@@ -123,7 +123,8 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
     if (unclaimed) {
       // Placed against what is claimed now; an event that cannot be placed yet waits, keeping its
       // place, and does not hold up the events behind it.
-      auto slots = place_slots(grid_, entry.event.position, entry.event.uavs, config_.separation, claimed);
+      auto slots =
+          place_slots(space_, entry.event.position, entry.event.uavs, config_.separation, claimed, config_.slot_spacing);
       if (slots.empty()) {
         ++k;
         continue;
@@ -131,6 +132,34 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       if (slots != entry.slots) {
         entry.slots = std::move(slots);
         entry.field.clear();
+      }
+    }
+    if (!unclaimed) {
+      // A partly held event (one of its UAVs failed, say): an open slot that a UAV out of service now
+      // takes moves to the nearest place that keeps the spacing. Until there is one, the event waits.
+      const double spacing = std::max(config_.separation, config_.slot_spacing);
+      bool placed = true;
+      for (std::size_t s = 0; s < entry.slots.size() && placed; ++s) {
+        if (entry.holder[s] >= 0) continue;
+        bool taken = false;
+        for (std::size_t v = 0; v < n; ++v)
+          taken = taken || (!fleet.active[v] && (fleet.positions[v] - entry.slots[s]).norm() < spacing - 1e-9);
+        if (!taken) continue;
+        std::vector<Vec3> others = claimed;
+        if (auto it = std::find(others.begin(), others.end(), entry.slots[s]); it != others.end()) others.erase(it);
+        const auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, others,
+                                        spacing, entry.slots[s]);
+        if (!moved) {
+          placed = false;
+          break;
+        }
+        std::replace(claimed.begin(), claimed.end(), entry.slots[s], *moved);
+        entry.slots[s] = *moved;
+        entry.field.clear();
+      }
+      if (!placed) {
+        ++k;
+        continue;
       }
     }
     if (entry.field.empty()) {

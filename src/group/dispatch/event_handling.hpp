@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/free_space.hpp"
 #include "core/grid.hpp"
 #include "core/messages.hpp"
 #include "core/vec.hpp"
@@ -31,6 +32,9 @@ struct DispatchConfig {
   double separation = 0.5;  // vehicle.separation: the slots' spacing
   double speed = 1.0;       // flight speed for travel times (vehicle.max_speed)
   QueuePolicy queue = QueuePolicy::wait;  // measured better than hold (docs/mission.md)
+  // Kept between claimed slots of different events, from UAVs out of service, and between slots placed one
+  // by one (place_slots' `spacing`; 0: separation). The Group System passes the avoidance's safety distance.
+  double slot_spacing = 0.0;
 };
 
 // What the Group System knows of the fleet at one tick: position (domain coordinates), whether the UAV
@@ -50,7 +54,8 @@ struct DispatchOutcome {
 
 class EventHandling {
  public:
-  EventHandling(const Grid& grid, DispatchConfig config);
+  // Slots are placed in `space`'s clear part (FreeSpace::clear); without it, in the free cells.
+  EventHandling(const Grid& grid, DispatchConfig config, std::optional<FreeSpace> space = std::nullopt);
 
   // Why the event must be rejected at once (outside the domain, in a blocked cell, uavs < 1, more UAVs
   // than are in service, no room for its slots), or nullopt when it can be queued.
@@ -90,6 +95,7 @@ class EventHandling {
   // The slots of events being served or flown to, and the positions of UAVs out of service.
   std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
   Grid grid_;
+  FreeSpace space_;
   DispatchConfig config_;
   planning::TravelField field_;
   std::vector<Entry> queue_;     // waiting for UAVs, in (time, id) order

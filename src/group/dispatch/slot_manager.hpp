@@ -4,8 +4,10 @@
 // one separation of its ring, in the free part of the domain; where none exist yet, the event waits.
 #pragma once
 
+#include <optional>
 #include <vector>
 
+#include "core/free_space.hpp"
 #include "core/grid.hpp"
 #include "core/vec.hpp"
 
@@ -16,11 +18,28 @@ namespace ef::dispatch {
 // keeps m evenly spaced slots `separation` apart). First the ring itself, turned and then widened by at
 // most one separation; failing that, each slot on its own at the nearest such point to its ring place.
 // Empty when no such set exists (the event waits until claims are released). Deterministic.
+// "Free" is FreeSpace::clear: inside the domain and out of every blocked cell and obstacle box, by the
+// space's clearance (the walls the vehicles keep their distance from).
+//
+// `spacing` (>= separation; default: separation) is kept from every claim and between slots placed one by
+// one: the distance at which hovering UAVs rest without their avoidance pushing them apart (its
+// separation + margin), so that every UAV can be at its slot at once. The ring keeps its own chord.
+std::vector<Vec3> place_slots(const FreeSpace& space, const Vec3& centre, int uavs, double separation,
+                              const std::vector<Vec3>& claimed, double spacing = 0.0);
+
+// One slot of a partly held event again (its place is now taken, by a UAV that failed there, say): the point
+// nearest `near` within one separation of the event's ring that is clear and `spacing` from every claim
+// (the event's other slots included). nullopt when there is none yet.
+std::optional<Vec3> replace_slot(const FreeSpace& space, const Vec3& centre, int uavs, double separation,
+                                 const std::vector<Vec3>& claimed, double spacing, const Vec3& near);
+// The same with no clearance: free = in the domain and in a free cell.
 std::vector<Vec3> place_slots(const Grid& grid, const Vec3& centre, int uavs, double separation,
                               const std::vector<Vec3>& claimed);
 
-// True when every slot is free, the slots are `separation` apart from each other and from `claimed`
+// True when every slot is clear, the slots are `separation` apart from each other and from `claimed`
 // (the invariant place_slots keeps; also what the tests check it by).
+bool slots_keep_separation(const FreeSpace& space, const std::vector<Vec3>& slots, double separation,
+                           const std::vector<Vec3>& claimed);
 bool slots_keep_separation(const Grid& grid, const std::vector<Vec3>& slots, double separation,
                            const std::vector<Vec3>& claimed);
 

@@ -99,10 +99,13 @@ Vec3 split_direction(std::size_t i, std::size_t j, int dims) {
 }  // namespace
 
 std::vector<Vec3> resolve_separation(std::vector<Vec3> targets, const std::vector<Vec3>& fixed, double separation,
-                                     const Grid& grid, int rounds) {
+                                     const Grid& grid, int rounds, const FreeSpace* space) {
   const int dims = grid.dims();
   const double goal = separation * (1.0 + 1e-6);
-  auto settle = [&](Vec3& p) { p = nearest_free(grid, coverage::clamp_to_domain(grid, p)); };
+  auto settle = [&](Vec3& p) {
+    p = nearest_free(grid, coverage::clamp_to_domain(grid, p));
+    if (space) p = space->clamp(p);
+  };
   for (auto& t : targets) settle(t);
   for (int round = 0; round < rounds; ++round) {
     bool moved = false;

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "core/free_space.hpp"
 #include "core/grid.hpp"
 #include "core/vec.hpp"
 
@@ -29,8 +30,9 @@ bool free_point(const Grid& grid, const Vec3& p);
 // points (the goals of busy UAVs), are pushed apart until no pair is closer (or `rounds` rounds pass),
 // staying in the domain and out of blocked cells. Coincident targets split along deterministic
 // directions (golden-angle spaced by index), so nothing divides by zero.
+// With `space`, every target is also kept in its clear part (FreeSpace::clamp).
 std::vector<Vec3> resolve_separation(std::vector<Vec3> targets, const std::vector<Vec3>& fixed, double separation,
-                                     const Grid& grid, int rounds = 200);
+                                     const Grid& grid, int rounds = 200, const FreeSpace* space = nullptr);
 
 // The smallest distance between two targets, or a target and a fixed point (+inf if fewer than 2 points).
 double smallest_gap(const std::vector<Vec3>& targets, const std::vector<Vec3>& fixed);

@@ -21,6 +21,7 @@ AvoidanceConfig avoidance_config(const VehicleConfig& vehicle) {
 
 void assert_valid([[maybe_unused]] const AvoidanceConfig& config) {
   assert(config.separation > 0.0 && config.margin >= 0.0 && config.barrier_gain > 0.0);
+  assert(config.wall_clearance >= 0.0 && config.wall_gain > 0.0);
   assert(config.max_speed > 0.0 && config.right_hand_range >= 0.0);
   assert(config.pass_distance <= 0.0 ||
          (config.pass_range > config.pass_full_range && config.pass_full_range >= 0.0 && config.pass_speed > 0.0 &&

@@ -54,6 +54,14 @@ struct AvoidanceConfig {
   double pass_right_hand_angle = 0.4;  // rad
   double right_hand_range = 1.0;  // m
 
+  // Distance the barrier keeps every vehicle from the walls: the domain's sides, blocked cells and obstacle
+  // boxes (m). It absorbs the velocity tracking's lag as `margin` does between vehicles; FreeSpace caps it
+  // at 0.4 of the smallest cell edge, so that every free cell centre stays clear.
+  double wall_clearance = 0.05;
+  // gamma of the wall barrier dh/dt >= -gamma h (1/s): a wall does not move, so the vehicle answers for
+  // all of it.
+  double wall_gain = 1.2;
+
   // The distance the barrier keeps: separation + margin.
   double safety_distance() const { return separation + margin; }
   bool passing() const { return pass_distance > 0.0; }

@@ -4,10 +4,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "individual/avoidance/velocity_projection.hpp"
 
 namespace ef::avoidance {
+
+namespace {
+// True when v meets every half-space (to the projection's own tolerance).
+bool meets(const Vec3& v, std::span<const HalfSpace> constraints) {
+  return std::all_of(constraints.begin(), constraints.end(),
+                     [&](const HalfSpace& h) { return h.normal.dot(v) >= h.bound - 1e-7; });
+}
+}  // namespace
 
 Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const std::size_t> list,
                       const Neighbourhood& fleet, const Vec3& wanted) {
@@ -75,8 +85,46 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     const double cs = std::cos(angle), sn = std::sin(angle);
     desired = Vec3(cs * desired.x() - sn * desired.y(), sn * desired.x() + cs * desired.y(), desired.z());
   }
+  // The walls (FreeSpace): h_w = distance - clearance, and i answers for all of dh/dt >= -gamma_w h_w.
+  // The same argument bounds their reach: beyond clearance + 2 |desired| / gamma_w a wall cannot bind.
+  const std::size_t neighbour_count = count;
+  if (fleet.walled()) {
+    thread_local std::vector<FreeSpace::Wall> walls;
+    const double clearance = fleet.space->clearance();
+    const double wall_gain = c.wall_gain;
+    fleet.space->walls_near(fleet.positions[i], clearance + 2.0 * desired_speed / wall_gain + 1e-6, walls, kMaxWalls);
+    for (const FreeSpace::Wall& w : walls) {
+      const double bound = -wall_gain * (w.distance - clearance);
+      if (bound < -2.0 * desired_speed - 1e-9) continue;
+      constraint_neighbour[count] = -1;
+      constraint_distance[count] = std::numeric_limits<double>::infinity();  // never a neighbour that holds i
+      constraints[count++] = {w.normal, bound};
+    }
+  }
   const std::span<const HalfSpace> active(constraints.data(), count);
   Vec3 safe = project_velocity(desired, active);
+  if (count > neighbour_count && !meets(safe, active.subspan(neighbour_count))) {
+    // The walls and the neighbours cannot all hold (i already inside a margin from several sides): the walls
+    // win. The neighbours' constraints go, the farthest first, until what is left holds with the walls;
+    // the neighbours keep their own share of every pair.
+    std::array<std::size_t, kMaxNeighbours> order{};
+    for (std::size_t k = 0; k < neighbour_count; ++k) order[k] = k;
+    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(neighbour_count),
+              [&](std::size_t a, std::size_t b) {
+                return constraint_distance[a] != constraint_distance[b] ? constraint_distance[a] < constraint_distance[b]
+                                                                        : constraint_neighbour[a] < constraint_neighbour[b];
+              });
+    std::array<HalfSpace, kMaxConstraints> kept;
+    for (std::size_t keep = neighbour_count; keep-- > 0;) {
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < keep; ++k) kept[n++] = constraints[order[k]];
+      for (std::size_t k = neighbour_count; k < count; ++k) kept[n++] = constraints[k];
+      const std::span<const HalfSpace> reduced(kept.data(), n);
+      safe = project_velocity(desired, reduced);
+      if (meets(safe, reduced.subspan(keep))) break;
+    }
+    return safe;
+  }
   // Vertical way out of a jam: a vehicle that the barrier holds to less than half the progress it wants
   // climbs or descends, by id order against the neighbours that hold it (the lower id climbs), so that a
   // symmetric crowd, where every horizontal way is shut, passes over and under itself.

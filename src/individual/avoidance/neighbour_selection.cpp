@@ -16,12 +16,12 @@ double neighbour_reach(const AvoidanceConfig& c, double fastest, double fastest_
 
 std::size_t keep_nearest(std::pair<double, std::size_t>* candidates, std::size_t found, double reach,
                          std::span<const int> ids) {
-  // A crowd keeps its closest kMaxConstraints (by distance, ties by id: a unique set). The squared radius
-  // that holds at least kMaxConstraints is narrowed by counting (halving, then bisection; branch-free
+  // A crowd keeps its closest kMaxNeighbours (by distance, ties by id: a unique set). The squared radius
+  // that holds at least kMaxNeighbours is narrowed by counting (halving, then bisection; branch-free
   // passes that pipeline, unlike a selection's unpredictable branches), the candidates beyond it are
   // dropped, and the few left over (equal up to the bisection's resolution) go one at a time, the
   // farthest first.
-  constexpr std::size_t kKeep = kMaxConstraints;
+  constexpr std::size_t kKeep = kMaxNeighbours;
   if (found <= kKeep) return found;
   const auto count_within = [&](double limit2) {
     std::size_t inside = 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/free_space.hpp"
 #include "core/messages.hpp"
 #include "individual/avoidance/avoidance_config.hpp"
 
@@ -21,8 +22,10 @@ struct Neighbourhood {
   std::span<const int> ids;              // distinct: every tie-break is on them, never on an index
   std::span<const double> authority;     // layer 1's share of each vehicle's passes (pass_authority)
   std::span<const double> speed_scale;   // layer 1's braking of each vehicle (pass_speed_scale)
+  const FreeSpace* space = nullptr;      // the walls every vehicle keeps its clearance from (none: open)
 
   bool is_passive(std::size_t k) const { return !passive.empty() && passive[k] != 0; }
+  bool walled() const { return space != nullptr && space->bounded(); }
 };
 
 // The velocity the position loop will command for a set-point: v = v_sp + (k_p / k_d)(p_sp - p).

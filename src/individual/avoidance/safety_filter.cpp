@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <numeric>
+#include <utility>
 
 #include "individual/avoidance/neighbour_selection.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
@@ -12,7 +13,10 @@
 
 namespace ef::avoidance {
 
-SafetyFilter::SafetyFilter(AvoidanceConfig config) : config_(config) { assert_valid(config_); }
+SafetyFilter::SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space)
+    : config_(config), space_(std::move(space)) {
+  assert_valid(config_);
+}
 
 void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints,
                           std::span<const std::uint8_t> passive, std::span<const int> ids) {
@@ -26,7 +30,8 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   offset_.assign(n, Vec3::Zero());
   speed_scale_.assign(n, 1.0);
   authority_.assign(n, 1.0);
-  if (n < 2) return;
+  const bool walled = space_ && space_->bounded();
+  if (n == 0 || (n < 2 && !walled)) return;
   const AvoidanceConfig& c = config_;
   const bool passing = c.passing();
   if (ids.empty()) {
@@ -74,7 +79,8 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   const auto conflicts = [&](std::size_t i) {
     return std::span<const PassConflict>(pass_.data() + pass_begin_[i], pass_begin_[i + 1] - pass_begin_[i]);
   };
-  const Neighbourhood fleet{states, positions_, references_, nominal_, passive, ids_, authority_, speed_scale_};
+  const Neighbourhood fleet{states, positions_, references_, nominal_, passive, ids_, authority_, speed_scale_,
+                            walled ? space_.get() : nullptr};
 
   // Layer 1, steps 1 and 2 of vehicle_filter.hpp for every vehicle. Only the active conflicts are kept
   // (compactly, per vehicle): the later steps visit just those.

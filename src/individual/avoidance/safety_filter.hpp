@@ -8,9 +8,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "core/free_space.hpp"
 #include "core/messages.hpp"
 #include "individual/avoidance/avoidance_config.hpp"
 #include "individual/avoidance/neighbour_grid.hpp"
@@ -20,7 +22,9 @@ namespace ef::avoidance {
 
 class SafetyFilter {
  public:
-  explicit SafetyFilter(AvoidanceConfig config);
+  // `space`: the walls every vehicle keeps its clearance from (a FreeSpace without walls: none). With
+  // walls the barrier holds a lone vehicle too.
+  explicit SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space = nullptr);
 
   // Replaces, in place, every set-point that needs it: a vehicle in a passing manoeuvre gets its shifted
   // reference (position + offset, slowed velocity); a command that would still bring its vehicle too
@@ -43,6 +47,7 @@ class SafetyFilter {
   // How many of them the barrier (layer 2) changed.
   std::size_t constrained() const { return constrained_; }
   const AvoidanceConfig& config() const { return config_; }
+  const FreeSpace* space() const { return space_.get(); }
   // The distance the barrier keeps: separation + margin.
   double safety_distance() const { return config_.safety_distance(); }
   // The reference shift of vehicle i in the last call (zero outside a passing manoeuvre).
@@ -54,6 +59,7 @@ class SafetyFilter {
 
  private:
   AvoidanceConfig config_;
+  std::shared_ptr<const FreeSpace> space_;
   NeighbourGrid grid_;
   std::vector<Vec3> positions_;
   std::vector<Vec3> nominal_;

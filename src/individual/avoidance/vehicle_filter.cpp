@@ -31,8 +31,10 @@ struct Local {
   std::vector<std::size_t> list;  // indices into the above
   std::vector<PassConflict> conflicts;
 
+  const FreeSpace* space = nullptr;
+
   Neighbourhood view() const {
-    return {states, positions, references, nominal, passive, ids, authority, speed_scale};
+    return {states, positions, references, nominal, passive, ids, authority, speed_scale, space};
   }
 };
 
@@ -98,11 +100,13 @@ double vehicle_speed_scale(const AvoidanceConfig& config, const NeighbourMessage
 }
 
 Setpoint filter_vehicle(const AvoidanceConfig& config, const NeighbourMessage& self,
-                        std::span<const NeighbourMessage> neighbours) {
+                        std::span<const NeighbourMessage> neighbours, const FreeSpace* space) {
   assert_valid(config);
   Setpoint out = self.reference;
-  if (neighbours.empty() || self.passive) return out;
-  const Local local = gather(config, self, neighbours);
+  const bool walled = space != nullptr && space->bounded();
+  if ((neighbours.empty() && !walled) || self.passive) return out;
+  Local local = gather(config, self, neighbours);
+  local.space = walled ? space : nullptr;
   Vec3 offset;
   filter_setpoint(config, 0, local.list, local.conflicts, local.view(), out, offset);
   return out;

@@ -40,8 +40,10 @@ double vehicle_speed_scale(const AvoidanceConfig& config, const NeighbourMessage
 // Step 3: the set-point `self` sends to its position loop: its reference, shifted and slowed by layer 1,
 // or, where the barrier acts, position = its position and velocity = the nearest safe velocity. A passive
 // vehicle's reference comes back unchanged.
+// `space`: the walls the vehicle keeps its clearance from (nullptr: none); with walls a vehicle that hears
+// no neighbour is filtered too.
 Setpoint filter_vehicle(const AvoidanceConfig& config, const NeighbourMessage& self,
-                        std::span<const NeighbourMessage> neighbours);
+                        std::span<const NeighbourMessage> neighbours, const FreeSpace* space = nullptr);
 
 // Step 3 for vehicle i of a Neighbourhood, given its selected neighbours and its active pass conflicts:
 // writes `setpoint` (which holds i's reference) where it changes, and i's reference shift to `offset`.

@@ -9,8 +9,11 @@
 
 namespace ef::avoidance {
 
-// Nearest neighbours a vehicle answers for, and so the most constraints one projection sees.
-inline constexpr std::size_t kMaxConstraints = 16;
+// Nearest neighbours a vehicle answers for; with the nearest walls (kMaxWalls), the most constraints one
+// projection sees.
+inline constexpr std::size_t kMaxNeighbours = 16;
+inline constexpr std::size_t kMaxWalls = 8;
+inline constexpr std::size_t kMaxConstraints = kMaxNeighbours + kMaxWalls;
 
 struct HalfSpace {
   Vec3 normal;   // unit

@@ -17,11 +17,13 @@ Cell free_cell_near(const Grid& grid, const Vec3& p) {
 }  // namespace
 
 std::vector<Vec3> plan_flight_path(const Grid& grid, const FlightFrame& frame, GridPlanner& planner, const Vec3& from,
-                                   const Vec3& goal) {
+                                   const Vec3& goal, const FreeSpace* space) {
   const Cell a = free_cell_near(grid, to_domain(frame, from));
   const Cell b = free_cell_near(grid, to_domain(frame, goal));
+  const bool walled = space != nullptr && space->bounded();
+  const auto clear = [&](const Vec3& p, const Vec3& q) { return !walled || space->segment_clear(p, q); };
   std::vector<Vec3> out;
-  if (line_of_sight(grid, a, b)) {
+  if (line_of_sight(grid, a, b) && clear(from, goal)) {
     out = {from, goal};
   } else {
     PlanOptions options;
@@ -30,8 +32,28 @@ std::vector<Vec3> plan_flight_path(const Grid& grid, const FlightFrame& frame, G
     if (!result.found) return {};
     out = flight_waypoints(grid, result.waypoints, frame.altitude);
     if (out.empty()) return {};
+    bool kept = true;
+    for (std::size_t k = 1; k < out.size() && kept; ++k) kept = clear(out[k - 1], out[k]);
+    if (!kept) {
+      // The shortcut passes too near a wall: shortcut the grid path again, each leg as far as it stays
+      // clear (the grid path's own steps always do: they keep half a cell from every blocked cell).
+      const auto centres = flight_waypoints(grid, result.cells, frame.altitude);
+      out = {centres.front()};
+      std::size_t i = 0;
+      while (i + 1 < centres.size()) {
+        std::size_t j = i + 1;
+        while (j + 1 < centres.size() && clear(centres[i], centres[j + 1])) ++j;
+        out.push_back(centres[j]);
+        i = j;
+      }
+    }
+    const Vec3 first = out.front(), last = out.back();
     out.front() = from;
     out.back() = goal;
+    // The legs from the vehicle and to the goal: through the cell centres where the direct leg is not clear.
+    if (out.size() >= 2 && !clear(out[0], out[1]) && (first - from).norm() > 1e-9) out.insert(out.begin() + 1, first);
+    if (out.size() >= 2 && !clear(out[out.size() - 2], out.back()) && (last - goal).norm() > 1e-9)
+      out.insert(out.end() - 1, last);
   }
   // Consecutive duplicates would make a zero-length segment.
   std::vector<Vec3> clean;
