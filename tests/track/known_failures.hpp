@@ -18,17 +18,17 @@ struct KnownFailure {
 };
 
 inline const std::vector<KnownFailure>& known_failures() {
-  // Found on main at 4ca7b97 (docs/avoidance.md, "Swaps and crossings, N = 2..32"): the sweep N = 2..32 and
+  // Found on main at 4ca7b97 (docs/avoidance.md, "Swaps for every N and random crossings"): the sweep N = 2..32 and
   // the long crossing size, seeds 1-1000 (the CI size, seeds 1-190, meets 147 and 22).
   static const std::vector<KnownFailure> list = {
       // separation: a pair side by side at about one separation while the vertical way out spreads them
-      // in altitude; 1.6-2.2 cm short of it for up to 1.2 s (crossings/swap-17-separation.yaml,
+      // in altitude; 1.4-2.2 cm short of it, for up to 1.16 s in all (crossings/swap-17-separation.yaml,
       // crossings/crossing-147-separation.yaml)
       {"swap", 17, "separation"},
       {"swap", 24, "separation"},
       {"crossing", 147, "separation"},
       {"crossing", 715, "separation"},
-      // arrival: one UAV 1-12 % past its 3x bound (3.05x-3.35x its straight-line time), held near its goal
+      // arrival: one UAV 0.8-12 % past its 3x bound (3.03x-3.35x its straight-line time), held near its goal
       // or on its path by neighbours within about two separations, moving or parked at their own goals
       // (crossings/crossing-574-arrival.yaml)
       {"crossing", 22, "arrival"},
