@@ -167,6 +167,9 @@ void run(const RunArgs& args) {
   summary["distance_flown"] = metrics.distance_flown;
   summary["stalls"] = metrics.stalls;
   summary["stalls_resolved"] = metrics.stalls_resolved;
+  summary["stalls_respaced"] = metrics.stalls_respaced;
+  summary["stall_rejections"] = metrics.stall_rejections;
+  summary["planning_failures"] = metrics.planning_failures;
   summary["coverage_bound"] = mission.coverage_bound();
   summary["duration"] = mission.time();
   doc["summary"] = summary;

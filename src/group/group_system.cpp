@@ -1,6 +1,8 @@
 // The Group System; see group_system.hpp. Coverage (the initial optimisation and the warm-started
 // re-coverage batches, target separation and assignment) and Event Handling (the queue and the slots,
 // in dispatch/) meet here, with the event and vehicle state machine that ties them together.
+#include <fmt/format.h>
+
 #include "group/group_system.hpp"
 
 #include <algorithm>
@@ -423,6 +425,36 @@ struct GroupSystem::Impl {
       if (!stalled[i]) ++stalls.detected;
       stalled[i] = 1;
       free_changed = true;
+      EventRecord& e = events[static_cast<std::size_t>(rec[i].event)];
+      ++e.stall_reports;
+      if (e.served || e.done) continue;
+      if (e.stall_reports < kStallLimit) {
+        // The second rung, from the second report on: the event's slots placed again, kRespaceStep further
+        // apart each time, so that UAVs pressed together (against a wall, say) get room; its UAVs, those
+        // already there included, fly to their new slots.
+        if (e.stall_reports >= 2) {
+          const auto moved = handling.respace(e.event.id, kRespaceStep * (e.stall_reports - 1), fleet);
+          for (const auto& [v, slot] : moved) {
+            auto& r = rec[static_cast<std::size_t>(v)];
+            if (r.status == VehicleStatus::serving) r.status = VehicleStatus::assigned;
+            std::erase(e.arrived, v);
+            send_goal(Goal{v, to_flight(sc, slot), Goal::Kind::event, e.event.id});
+          }
+          if (!moved.empty()) ++stalls.respaced;
+        }
+        continue;
+      }
+      // The last rung: the event's UAVs have been held from their slots through kStallLimit reports, after
+      // the free UAVs cleared their way at each. It is rejected, its claims and UAVs released, so that no
+      // event waits on a geometry that does not resolve.
+      e.rejected = true;
+      e.done = true;
+      e.reason = fmt::format("its UAVs could not reach their slots ({} stalls of {} s)", kStallLimit,
+                             progress.config().stall_time);
+      handling.complete(e.event.id);
+      for (int v : e.holders) release(static_cast<std::size_t>(v));
+      e.holders.clear();
+      ++stalls.rejected;
     }
     if (free_changed)
       start_recoverage();

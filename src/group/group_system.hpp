@@ -55,6 +55,7 @@ struct EventRecord {
   std::string reason;        // why it was rejected
   std::optional<double> waiting_time;  // from its time to the arrival of its m-th UAV
   double served_at = 0.0;
+  int stall_reports = 0;  // stalls of its UAVs while it was flown to (docs/liveness.md, the last rung)
 };
 
 // One vehicle as the Group System sees it.
@@ -102,7 +103,16 @@ struct GroupTimes {
 struct StallCounts {
   int detected = 0;
   int resolved = 0;
+  int respaced = 0;  // times an event's slots were placed again further apart (the second rung)
+  int rejected = 0;  // events given up after kStallLimit stall reports of their UAVs
 };
+
+// How much further apart an event's slots are placed at each stall report after its first (m).
+inline constexpr double kRespaceStep = 0.1;
+
+// Stall reports (one per ProgressConfig::stall_time per stalled UAV) after which an event whose UAVs cannot
+// reach their slots is rejected, its UAVs released: the last rung of the resolution (docs/liveness.md).
+inline constexpr int kStallLimit = 4;
 
 class GroupSystem {
  public:

@@ -31,7 +31,9 @@ namespace {
 constexpr int kGroupPeriod = 100;   // steps (ms): the Group System runs at 10 Hz
 constexpr int kControlPeriod = 10;  // the path follower and avoidance at 100 Hz (the position loop's rate)
 constexpr int kSamplePeriod = 20;   // metrics and trajectory at 50 Hz (cli.md: at least 50 samples/s)
-constexpr double kIdleCap = 600.0;  // without a duration: stop this long after the last event appeared
+// Without a duration the mission ends when every event is served or rejected (cli.md), once the free UAVs
+// have settled at their coverage targets, or this long after the last event was done if they cannot.
+constexpr double kSettleCap = 60.0;  // s
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -74,7 +76,7 @@ struct Mission::Impl {
   std::vector<bool> failure_applied;
   std::int64_t steps = 0;
   bool closed = false;
-  double last_appearance = 0.0;
+  mutable std::optional<double> done_since;  // without a duration: since when every event is done
   std::optional<double> duration;
   MissionMeter meter;
   BlockTimes times;
@@ -133,7 +135,6 @@ struct Mission::Impl {
     e.time = time;
     e.position = position;
     e.uavs = uavs_needed;
-    last_appearance = std::max(last_appearance, time);
     const int id = group.add_event(e);
     event_sources.push_back(origin);
     return id;
@@ -230,8 +231,12 @@ struct Mission::Impl {
     if (!source.exhausted()) return false;
     const auto& events = group.events();
     const bool all_done = std::all_of(events.begin(), events.end(), [](const group::EventRecord& e) { return e.done; });
-    if (all_done && all_settled() && !group.recovering() && t > 0.0) return true;
-    return t >= last_appearance + kIdleCap;
+    if (!all_done || t <= 0.0) {
+      done_since.reset();
+      return false;
+    }
+    if (!done_since) done_since = t;
+    return (all_settled() && !group.recovering()) || t >= *done_since + kSettleCap;
   }
 
   void close() {
@@ -354,6 +359,9 @@ MissionMetrics Mission::metrics() const {
   out.distance_flown = m.meter.distance_flown();
   out.stalls = m.group.stalls().detected;
   out.stalls_resolved = m.group.stalls().resolved;
+  out.stalls_respaced = m.group.stalls().respaced;
+  out.stall_rejections = m.group.stalls().rejected;
+  for (const auto& u : m.uavs) out.planning_failures += u.planning_failures();
   out.real_time_factor = m.times.total > 0.0 ? m.now() / m.times.total : 0.0;
   return out;
 }

@@ -13,7 +13,10 @@
 //   EVENTFLEET_CAMPAIGN_SIZE=long EVENTFLEET_CAMPAIGN_SEEDS=10000 build/release/tests/test_campaign --gtest_filter='Campaign.*'
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -177,4 +180,44 @@ TEST(Campaign, RandomMissionsKeepEveryInvariant) {
   for (const auto& k : tot.known) report += "  known: " + k + "\n";
   for (const auto& f : tot.failures) report += "  FAILED: " + f + "\n";
   std::fputs(report.c_str(), stdout);
+}
+
+// Every failure the campaign found is kept as a scenario file (tests/campaign/failures/SIZE-SEED.yaml) and
+// replayed here through the same invariants; only the triples of known_failures.hpp may still break.
+TEST(Campaign, RegressionScenariosKeepEveryInvariant) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(EVENTFLEET_SOURCE_DIR) / "tests" / "campaign" / "failures";
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 10u) << dir;
+#ifdef NDEBUG
+  const std::size_t every = 1;
+#else
+  const std::size_t every = 4;  // a sample under the sanitizers
+#endif
+  for (std::size_t k = 0; k < files.size(); k += every) {
+    const std::string stem = files[k].stem().string();  // SIZE-SEED
+    const auto dash = stem.find('-');
+    ASSERT_NE(dash, std::string::npos) << files[k];
+    const std::string size = stem.substr(0, dash);
+    const auto seed = static_cast<std::uint64_t>(std::stoull(stem.substr(dash + 1)));
+    const Scenario sc = load_scenario(files[k]);
+    const MissionOutput out = run(sc, kDefaultWall);
+    std::vector<Violation> broken;
+    for (auto&& list : {check_accounting(sc, out), check_arrivals(sc, out), check_separation(sc, out), check_bounds(sc, out),
+                        check_liveness(sc, out, kDefaultWall)})
+      broken.insert(broken.end(), list.begin(), list.end());
+    int served = 0;
+    for (const auto& e : out.events) served += e.served ? 1 : 0;
+    std::printf("[ regression %s ] %d of %zu events served, closest pair %.4f m\n", stem.c_str(), served, out.events.size(),
+                out.metrics.min_separation);
+    for (const auto& b : broken) {
+      if (is_known(size, seed, b.invariant))
+        std::printf("  known: %s: %s\n", b.invariant.c_str(), b.detail.c_str());
+      else
+        ADD_FAILURE() << files[k].filename().string() << ": " << b.invariant << ": " << b.detail;
+    }
+  }
 }

@@ -91,7 +91,13 @@ std::vector<Violation> check_accounting(const Scenario& sc, const MissionOutput&
     if (!e.rejected && e.reason.find("ended") == std::string::npos)
       v.push_back({"accounting", fmt::format("event {} (t = {}) was open at the end, but its reason is '{}'", e.id, e.time, e.reason)});
     // Rejection is for the impossible only (cli.md): outside, blocked, or more UAVs than can ever be active.
-    if (e.rejected && sc.is_free(e.position) && e.uavs <= never_failing)
+    // The last rung of the stall resolution gives an event up: the mission stays live, but the event was
+    // possible, so it is a failure of its own kind (docs/liveness.md).
+    if (e.rejected && e.reason.find("could not reach their slots") != std::string::npos)
+      v.push_back({"given-up", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
+                                           e.uavs, e.position[0], e.position[1], e.reason)});
+    else if (e.rejected && sc.is_free(e.position) && e.uavs <= never_failing &&
+             !(e.reason == "no room for its slots beside the UAVs out of service" && !sc.failures.empty()))
       v.push_back({"rejected-without-cause", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
                                                          e.uavs, e.position[0], e.position[1], e.reason)});
   }

@@ -63,6 +63,27 @@ void EventHandling::reopen(int event, int vehicle) {
   }
 }
 
+std::vector<std::pair<int, Vec3>> EventHandling::respace(int event, double extra, const FleetStatus& fleet) {
+  Entry* entry = nullptr;
+  for (auto& e : assigned_)
+    if (e.event.id == event) entry = &e;
+  for (auto& e : queue_)
+    if (e.event.id == event) entry = &e;
+  if (entry == nullptr || entry->slots.empty()) return {};
+  std::vector<Vec3> others = claimed_slots(fleet);
+  for (const Vec3& s : entry->slots)
+    if (auto it = std::find(others.begin(), others.end(), s); it != others.end()) others.erase(it);
+  const double spacing = std::max(config_.separation, config_.slot_spacing) + extra;
+  auto slots = place_slots(space_, entry->event.position, entry->event.uavs, config_.separation, others, spacing);
+  if (slots.empty()) return {};
+  entry->slots = std::move(slots);
+  entry->field.clear();
+  std::vector<std::pair<int, Vec3>> moved;
+  for (std::size_t s = 0; s < entry->slots.size(); ++s)
+    if (entry->holder[s] >= 0) moved.emplace_back(entry->holder[s], entry->slots[s]);
+  return moved;
+}
+
 void EventHandling::complete(int event) {
   auto match = [&](const Entry& e) { return e.event.id == event; };
   std::erase_if(assigned_, match);
@@ -126,6 +147,18 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       auto slots =
           place_slots(space_, entry.event.position, entry.event.uavs, config_.separation, claimed, config_.slot_spacing);
       if (slots.empty()) {
+        // Claims of other events are released when they end; the positions of UAVs out of service stay.
+        // An event that those alone leave no room for would wait for ever: it is rejected.
+        std::vector<Vec3> held;
+        for (std::size_t v = 0; v < n; ++v)
+          if (!fleet.active[v]) held.push_back(fleet.positions[v]);
+        if (!held.empty() && place_slots(space_, entry.event.position, entry.event.uavs, config_.separation, held,
+                                         config_.slot_spacing)
+                                 .empty()) {
+          out.rejected.emplace_back(entry.event.id, "no room for its slots beside the UAVs out of service");
+          queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(k));
+          continue;
+        }
         ++k;
         continue;
       }

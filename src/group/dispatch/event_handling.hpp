@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/free_space.hpp"
@@ -66,6 +67,13 @@ class EventHandling {
   // A vehicle of event `event` dropped out before the event was served: its slot opens again and the
   // event takes its place in the queue by its original time.
   void reopen(int event, int vehicle);
+
+  // A rung of the stall resolution (docs/liveness.md): the event's slots placed again, `extra` metres more
+  // apart than slot_spacing (from each other when placed one by one, and from every other claim; still
+  // within one separation of the event's ring, as cli.md rules), each held
+  // slot keeping its vehicle. Returns (vehicle, new slot) for every held slot, or nothing when no such set
+  // fits now (the slots then stay).
+  std::vector<std::pair<int, Vec3>> respace(int event, double extra, const FleetStatus& fleet);
 
   // The event is over (served and its service done): its slots are no longer claimed.
   void complete(int event);
