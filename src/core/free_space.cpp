@@ -236,7 +236,11 @@ Vec3 FreeSpace::clamp(const Vec3& p) const {
   std::vector<Wall> walls;
   for (int iteration = 0; iteration < 16; ++iteration) {
     walls_near(q, c + 1.0, walls, std::numeric_limits<std::size_t>::max());
-    if (walls.empty() || walls.front().distance >= c - kTolerance) return q;
+    // Settled only outside the solids: a push through a face that another solid covers (a box in a blocked
+    // cell, two boxes that overlap) lands on that face, within the tolerance of it when c = 0.
+    const bool solid = in_solid(q);
+    if (!solid && (walls.empty() || walls.front().distance >= c - kTolerance)) return q;
+    if (walls.empty()) break;
     const Wall& worst = walls.front();
     q += (c - worst.distance + 2.0 * kTolerance) * worst.normal;
     keep_in_domain(q);
