@@ -38,7 +38,7 @@ ef_test(planning   ef_planning ef_core)
 ef_test(vehicle    ef_vehicle ef_core)
 ef_test(control    ef_control ef_vehicle ef_core)
 ef_test(following  ef_following ef_core)
-ef_test(avoidance  ef_avoidance ef_core)
+ef_test(avoidance  ef_avoidance ef_individual ef_core)   # the wall barrier flies the full vehicle
 ef_test(track      ef_sim)
 ef_test(io         ef_io ef_core)
 ef_test(group      ef_group ef_dispatch ef_core)

@@ -86,16 +86,20 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     desired = Vec3(cs * desired.x() - sn * desired.y(), sn * desired.x() + cs * desired.y(), desired.z());
   }
   // The walls (FreeSpace): h_w = distance - clearance, and i answers for all of dh/dt >= -gamma_w h_w.
-  // The same argument bounds their reach: beyond clearance + 2 |desired| / gamma_w a wall cannot bind.
+  // Their reach: the argument above (beyond clearance + 2 |desired| / gamma_w a wall cannot bind) needs the
+  // origin feasible, which a neighbour inside the safety distance (a positive bound) breaks: the projection
+  // may then move i much farther, towards the wall. The command is capped at max_speed, so that beyond
+  // clearance + max_speed / gamma_w a wall holds whatever the projection gives.
   const std::size_t neighbour_count = count;
   if (fleet.walled()) {
     thread_local std::vector<FreeSpace::Wall> walls;
     const double clearance = fleet.space->clearance();
     const double wall_gain = c.wall_gain;
-    fleet.space->walls_near(fleet.positions[i], clearance + 2.0 * desired_speed / wall_gain + 1e-6, walls, kMaxWalls);
+    const double reach_speed = std::max(2.0 * desired_speed, c.max_speed);
+    fleet.space->walls_near(fleet.positions[i], clearance + reach_speed / wall_gain + 1e-6, walls, kMaxWalls);
     for (const FreeSpace::Wall& w : walls) {
       const double bound = -wall_gain * (w.distance - clearance);
-      if (bound < -2.0 * desired_speed - 1e-9) continue;
+      if (bound < -reach_speed - 1e-9) continue;
       constraint_neighbour[count] = -1;
       constraint_distance[count] = std::numeric_limits<double>::infinity();  // never a neighbour that holds i
       constraints[count++] = {w.normal, bound};
