@@ -74,6 +74,7 @@ void run(const RunArgs& args) {
   options.policy = parse_policy(args.policy);
   options.hold_partial = args.queue == "hold";
   options.record_trajectory = !out_dir.empty();
+  options.record_flights = true;  // for the summary's wait_breakdown
   options.duration = args.duration;
   sim::Mission mission(scenario, options);
   const int dims = scenario.domain.dims;
@@ -141,6 +142,22 @@ void run(const RunArgs& args) {
 
   const auto metrics = mission.metrics();
   const auto events = mission.events();
+  const auto breakdown = mission.wait_breakdown();
+  auto parts_json = [](const sim::WaitParts& p) {
+    nlohmann::json w;
+    w["queued"] = p.queued;
+    w["straight"] = p.straight;
+    w["acceleration"] = p.acceleration;
+    w["follower_acceleration"] = p.follower_acceleration;
+    w["detour"] = p.detour;
+    w["avoidance"] = p.avoidance;
+    w["final_approach"] = p.final_approach;
+    w["remainder"] = p.remainder;
+    w["approach_filtered"] = p.approach_filtered;
+    return w;
+  };
+  std::map<int, nlohmann::json> event_parts;
+  for (const auto& e : breakdown.per_event) event_parts[e.event] = parts_json(e.parts);
   nlohmann::json doc;
   doc["events"] = nlohmann::json::array();
   for (const auto& e : events) {
@@ -154,6 +171,7 @@ void run(const RunArgs& args) {
     j["waiting_time"] = e.waiting_time ? nlohmann::json(*e.waiting_time) : nlohmann::json(nullptr);
     j["source"] = e.source;
     if (!e.served) j["reason"] = e.reason;
+    if (auto it = event_parts.find(e.id); it != event_parts.end()) j["wait_parts"] = it->second;
     doc["events"].push_back(std::move(j));
   }
   nlohmann::json summary;
@@ -168,6 +186,14 @@ void run(const RunArgs& args) {
   summary["stalls"] = metrics.stalls;
   summary["stalls_resolved"] = metrics.stalls_resolved;
   summary["coverage_bound"] = mission.coverage_bound();
+  {
+    // Where the mean waiting time goes (sim/wait_breakdown.hpp, docs/mission.md): parts that sum to it.
+    nlohmann::json w = parts_json(breakdown.mean);
+    w["events"] = breakdown.events;
+    w["missing"] = breakdown.missing;
+    w["mean_waiting_time"] = breakdown.mean_waiting_time;
+    summary["wait_breakdown"] = w;
+  }
   summary["duration"] = mission.time();
   doc["summary"] = summary;
   doc["scenario"] = scenario.name;

@@ -74,6 +74,7 @@ struct Mission::Impl {
   double last_appearance = 0.0;
   std::optional<double> duration;
   MissionMeter meter;
+  std::optional<FlightLog> flight_log;  // when options.record_flights
   BlockTimes times;
   mutable RegionsView regions_cache;
   mutable bool regions_cached = false;
@@ -81,6 +82,7 @@ struct Mission::Impl {
   // Scratch.
   std::vector<VehicleState> states;
   std::vector<Setpoint> setpoints;
+  std::vector<Setpoint> unfiltered;   // the followers' set-points before the safety filter (flight log)
   std::vector<std::uint8_t> passive;  // per flying UAV: landing (ignores its set-point)
   std::vector<int> ids;               // per flying UAV: its vehicle index (the filter's tie-breaks)
   std::vector<std::size_t> flying;
@@ -102,6 +104,7 @@ struct Mission::Impl {
     for (std::size_t i = 0; i < sc.vehicles.size(); ++i)
       uavs.emplace_back(static_cast<int>(i), sc.vehicles[i].id, config, starts[i]);
     failure_applied.assign(sc.failures.size(), false);
+    if (options.record_flights) flight_log.emplace(uavs.size());
     send(group.start(vehicle_states()));
   }
 
@@ -118,7 +121,19 @@ struct Mission::Impl {
   // The Group System's goals to the Individual Systems, which plan their paths.
   void send(const group::GroupOutput& output) {
     const auto t0 = Clock::now();
-    for (const Goal& goal : output.goals) uavs[static_cast<std::size_t>(goal.vehicle)].set_goal(goal, planner);
+    for (const Goal& goal : output.goals) {
+      auto& uav = uavs[static_cast<std::size_t>(goal.vehicle)];
+      const Vec3 from = uav.state().position;
+      const bool planned = uav.set_goal(goal, planner);
+      if (!flight_log) continue;
+      if (goal.kind == Goal::Kind::event && planned) {
+        std::vector<Vec3> path{from};
+        for (const Vec3& p : uav.remaining_path()) path.push_back(p);
+        flight_log->dispatched(goal.vehicle, goal.event, now(), from, goal.position, std::move(path));
+      } else {
+        flight_log->cancelled(goal.vehicle);
+      }
+    }
     times.planning += seconds_since(t0);
   }
 
@@ -136,6 +151,7 @@ struct Mission::Impl {
   // A vehicle fails (it lands where it is) or comes back (a fresh take-off where it landed).
   void fail(std::size_t v, bool failed) {
     if (!group.set_failed(static_cast<int>(v), failed)) return;
+    if (flight_log) flight_log->cancelled(static_cast<int>(v));
     if (failed)
       uavs[v].land();
     else
@@ -174,6 +190,7 @@ struct Mission::Impl {
       ids[k] = states[k].vehicle;
     }
     times.following += seconds_since(t0);
+    if (flight_log) unfiltered = setpoints;
     t0 = Clock::now();
     filter.filter(states, setpoints, passive, ids);
     times.avoidance += seconds_since(t0);
@@ -181,9 +198,16 @@ struct Mission::Impl {
     for (std::size_t k = 0; k < flying.size(); ++k) {
       const std::size_t v = flying[k];
       meter.moved(v, states[k].position);
+      if (flight_log) {
+        const bool changed = setpoints[k].position != unfiltered[k].position ||
+                             setpoints[k].velocity != unfiltered[k].velocity ||
+                             setpoints[k].acceleration != unfiltered[k].acceleration;
+        flight_log->control_tick(static_cast<int>(v), changed);
+      }
       if (auto arrival = uavs[v].arrival()) {
         arrival->time = t;  // stamped by the mission's clock
         group.report(*arrival);
+        if (flight_log) flight_log->arrived(static_cast<int>(v), t);
       }
     }
   }
@@ -197,6 +221,8 @@ struct Mission::Impl {
       counted[i] = uavs[i].airborne() && !uavs[i].landing_or_landed() ? 1 : 0;
     }
     meter.sample(now(), positions, counted);
+    if (flight_log)
+      for (std::size_t i = 0; i < uavs.size(); ++i) flight_log->sample(static_cast<int>(i), now(), positions[i]);
     times.metrics += seconds_since(t0);
   }
 
@@ -274,6 +300,28 @@ const Scenario& Mission::scenario() const { return impl_->sc; }
 double Mission::coverage_bound() const { return impl_->group.coverage_bound(); }
 const std::vector<TrajectorySample>& Mission::trajectory() const { return impl_->meter.trajectory(); }
 const MissionOptions& Mission::options() const { return impl_->options; }
+
+const std::vector<Flight>& Mission::flights() const {
+  static const std::vector<Flight> none;
+  return impl_->flight_log ? impl_->flight_log->flights() : none;
+}
+
+WaitModel Mission::wait_model() const {
+  const Scenario& sc = impl_->sc;
+  const auto config = individual::individual_config(sc.vehicle);
+  WaitModel model;
+  model.max_speed = sc.vehicle.max_speed;
+  model.airframe_acceleration = control::FlightStack(config.params, config.gains).limits().max_horizontal_acceleration;
+  model.follower_acceleration = config.follower.max_acceleration;
+  model.arrival_radius = sc.vehicle.arrival_radius;
+  return model;
+}
+
+WaitBreakdown Mission::wait_breakdown() const {
+  std::vector<EventWait> waits;
+  for (const auto& e : impl_->group.events()) waits.push_back({e.event.id, e.event.time, e.waiting_time});
+  return break_down_waits(waits, flights(), wait_model());
+}
 
 BlockTimes Mission::block_times() const {
   BlockTimes t = impl_->times;

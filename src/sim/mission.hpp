@@ -15,7 +15,9 @@
 #include "core/scenario.hpp"
 #include "core/vec.hpp"
 #include "group/group_system.hpp"
+#include "sim/flight_log.hpp"
 #include "sim/metrics.hpp"
+#include "sim/wait_breakdown.hpp"
 
 namespace ef::sim {
 
@@ -67,6 +69,9 @@ using RegionsView = group::ResponsibilityRegions;
 struct MissionOptions {
   CoveragePolicy policy = CoveragePolicy::paper;
   bool record_trajectory = true;  // keep samples for trajectory.csv (50 Hz)
+  // Keep every flight to an event's slot (flight_log.hpp) for wait_breakdown(); memory grows with the
+  // number of events, so it is off by default (the live ground station runs without end).
+  bool record_flights = false;
   // An event at the head of the queue that needs more UAVs than are free: true takes the free ones now
   // and holds them at their slots; false (default) takes none until enough are free at once, while the
   // free UAVs keep re-covering. Measured in docs/mission.md: equal at moderate load, and under overload
@@ -124,6 +129,11 @@ class Mission {
   double coverage_bound() const;
   // The 50 Hz samples kept so far (empty when options.record_trajectory is false).
   const std::vector<TrajectorySample>& trajectory() const;
+  // The flights to events' slots kept so far (empty when options.record_flights is false), and the
+  // served events' waits split into parts from them (wait_breakdown.hpp; zero events when off).
+  const std::vector<Flight>& flights() const;
+  WaitModel wait_model() const;
+  WaitBreakdown wait_breakdown() const;
   BlockTimes block_times() const;
   // The policy and queue rule this mission runs with.
   const MissionOptions& options() const;
