@@ -182,6 +182,8 @@ void run(const RunArgs& args) {
   summary["p95_waiting_time"] = metrics.p95_waiting_time;
   summary["min_separation"] = metrics.min_separation;
   summary["separation_violations"] = metrics.separation_violations;
+  summary["min_separation_1khz"] = metrics.min_separation_1khz;
+  summary["separation_steps_below"] = metrics.separation_steps_below;
   summary["distance_flown"] = metrics.distance_flown;
   summary["stalls"] = metrics.stalls;
   summary["stalls_resolved"] = metrics.stalls_resolved;

@@ -23,6 +23,7 @@
 #include "individual/individual_system.hpp"
 #include "individual/planning/flight_path.hpp"
 #include "sim/event_source.hpp"
+#include "sim/separation_watch.hpp"
 
 namespace ef::sim {
 
@@ -79,6 +80,9 @@ struct Mission::Impl {
   mutable std::optional<double> done_since;  // without a duration: since when every event is done
   std::optional<double> duration;
   MissionMeter meter;
+  // The separation at every 1 ms step (a bound of 30 m/s^2 on any vehicle's acceleration: three times the
+  // Crazyflie's thrust-to-weight margin allows, free fall included).
+  SeparationWatch watch;
   std::optional<FlightLog> flight_log;  // when options.record_flights
   BlockTimes times;
   mutable RegionsView regions_cache;
@@ -93,6 +97,8 @@ struct Mission::Impl {
   std::vector<std::size_t> flying;
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
+  std::vector<Vec3> watch_positions, watch_velocities;
+  std::vector<std::uint8_t> watch_counted;
 
   Impl(const Scenario& scenario, const MissionOptions& opts)
       : sc(scenario),
@@ -103,7 +109,8 @@ struct Mission::Impl {
         group(sc, group_options(sc, opts, filter.config())),
         planner(sc.grid, flight_frame(sc.domain), space),
         source(sc),
-        meter(start_positions(sc), sc.vehicle.separation, opts.record_trajectory) {
+        meter(start_positions(sc), sc.vehicle.separation, opts.record_trajectory),
+        watch(sc.vehicle.separation, 30.0, kControlPeriod * control::FlightStack::step_seconds) {
     duration = options.duration ? options.duration : sc.duration;
     auto config = individual::individual_config(sc.vehicle);
     config.space = space;
@@ -197,6 +204,16 @@ struct Mission::Impl {
       ids[k] = states[k].vehicle;
     }
     times.following += seconds_since(t0);
+    watch_positions.resize(uavs.size());
+    watch_velocities.resize(uavs.size());
+    watch_counted.resize(uavs.size());
+    for (std::size_t i = 0; i < uavs.size(); ++i) {
+      const VehicleState s = uavs[i].state();
+      watch_positions[i] = s.position;
+      watch_velocities[i] = s.velocity;
+      watch_counted[i] = uavs[i].airborne() && !uavs[i].landing_or_landed() ? 1 : 0;
+    }
+    watch.list_pairs(watch_positions, watch_velocities, watch_counted);
     if (flight_log) unfiltered = setpoints;
     t0 = Clock::now();
     filter.filter(states, setpoints, passive, ids);
@@ -240,6 +257,10 @@ struct Mission::Impl {
     // Vehicles that are landing ignore set-points but still fly their descent.
     for (std::size_t k = 0; k < flying.size(); ++k) uavs[flying[k]].step(setpoints[k]);
     times.dynamics += seconds_since(t0);
+    if (!watch.idle()) {
+      for (std::size_t k = 0; k < flying.size(); ++k) watch_positions[flying[k]] = uavs[flying[k]].state().position;
+      watch.measure(watch_positions);
+    }
     ++steps;
     if (steps % kSamplePeriod == 0) sample();
   }
@@ -404,6 +425,11 @@ MissionMetrics Mission::metrics() const {
   out.p95_waiting_time = stats.p95;
   out.min_separation = std::isfinite(m.meter.min_separation()) ? m.meter.min_separation() : 0.0;
   out.separation_violations = m.meter.separation_violations();
+  // Exact wherever it is below separation + 1 cm (every pair that could come that near is measured at every
+  // step); above that, the 50 Hz samples' minimum, which the steps between them cannot undercut by more.
+  const double fine = std::min(m.watch.min_separation(), m.meter.min_separation());
+  out.min_separation_1khz = std::isfinite(fine) ? fine : 0.0;
+  out.separation_steps_below = m.watch.steps_below();
   out.distance_flown = m.meter.distance_flown();
   out.stalls = m.group.stalls().detected;
   out.stalls_resolved = m.group.stalls().resolved;

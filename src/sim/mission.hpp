@@ -56,6 +56,10 @@ struct MissionMetrics {
   double mean_waiting_time = 0.0, p95_waiting_time = 0.0;
   double min_separation = 0.0;    // smallest centre-to-centre distance seen so far (m)
   int separation_violations = 0;
+  // The same judged at every 1 ms physics step (sim/separation_watch.hpp): the pair-steps closer than the
+  // separation (exact), and the smallest distance (exact wherever it is below separation + 1 cm).
+  double min_separation_1khz = 0.0;
+  std::int64_t separation_steps_below = 0;
   double distance_flown = 0.0;
   int stalls = 0;           // UAVs on their way to a slot that made no progress for a while
   int stalls_resolved = 0;  // of them, those that reached their slot afterwards

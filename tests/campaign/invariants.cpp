@@ -176,9 +176,18 @@ Closest closest_pair(const Scenario& sc, const MissionOutput& out) {
 
 std::vector<Violation> check_separation(const Scenario& sc, const MissionOutput& out) {
   const Closest c = closest_pair(sc, out);
-  if (c.violations == 0) return {};
-  return {{"separation", fmt::format("{} sample pairs below {} m; the closest: {} and {} at {:.4f} m, t = {:.2f} s", c.violations,
-                                     sc.vehicle.separation, vehicle_name(sc, c.a), vehicle_name(sc, c.b), c.distance, c.time)}};
+  // The mission's own watch at every 1 ms step (sim/separation_watch.hpp) catches what falls between samples.
+  const auto& m = out.metrics;
+  const std::string fine =
+      m.separation_steps_below > 0
+          ? fmt::format("; at the 1 kHz physics rate {} pair-steps below, closest {:.4f} m", m.separation_steps_below,
+                        m.min_separation_1khz)
+          : std::string();
+  if (c.violations == 0 && fine.empty()) return {};
+  if (c.violations == 0) return {{"separation", fmt::format("no sample below {} m{}", sc.vehicle.separation, fine)}};
+  return {{"separation", fmt::format("{} sample pairs below {} m; the closest: {} and {} at {:.4f} m, t = {:.2f} s{}", c.violations,
+                                     sc.vehicle.separation, vehicle_name(sc, c.a), vehicle_name(sc, c.b), c.distance, c.time,
+                                     fine)}};
 }
 
 std::vector<Violation> check_bounds(const Scenario& sc, const MissionOutput& out) {
