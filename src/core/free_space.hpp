@@ -36,6 +36,7 @@ class FreeSpace {
   bool bounded() const { return dims_ > 0; }
   int dims() const { return dims_; }
   const Grid& grid() const { return grid_; }
+  const std::vector<Box>& obstacles() const { return obstacles_; }
   double clearance() const { return clearance_; }
 
   // Every wall within `reach` of p, nearest first (at most `max_walls`). Inside a solid or outside the

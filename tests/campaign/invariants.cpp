@@ -65,6 +65,27 @@ double failure_time(const Scenario& sc, int index) {
   return std::numeric_limits<double>::infinity();
 }
 
+namespace {
+// "No free room for m slots" is a cause only where a wall is near enough to take room from the slots: the
+// domain's side or an obstacle box within the ring (ring_radius) plus one separation.
+bool near_a_wall(const Scenario& sc, const Vec3& p, int m) {
+  const double sep = sc.vehicle.separation;
+  const double reach = ring_radius(m, sep) + sep;
+  const auto& d = sc.domain;
+  for (int k = 0; k < std::min(d.dims, 2); ++k)
+    if (p[k] - d.lo[static_cast<std::size_t>(k)] < reach || d.hi[static_cast<std::size_t>(k)] - p[k] < reach) return true;
+  for (const auto& b : d.obstacles) {
+    double d2 = 0.0;
+    for (int k = 0; k < std::min(d.dims, 2); ++k) {
+      const double out = std::max({b.min[k] - p[k], 0.0, p[k] - b.max[k]});
+      d2 += out * out;
+    }
+    if (d2 < reach * reach) return true;
+  }
+  return false;
+}
+}  // namespace
+
 std::vector<Violation> check_accounting(const Scenario& sc, const MissionOutput& out) {
   std::vector<Violation> v;
   int served = 0, unserved = 0, open = 0;
@@ -97,7 +118,8 @@ std::vector<Violation> check_accounting(const Scenario& sc, const MissionOutput&
       v.push_back({"given-up", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
                                            e.uavs, e.position[0], e.position[1], e.reason)});
     else if (e.rejected && sc.is_free(e.position) && e.uavs <= never_failing &&
-             !(e.reason == "no room for its slots beside the UAVs out of service" && !sc.failures.empty()))
+             !(e.reason == "no room for its slots beside the UAVs out of service" && !sc.failures.empty()) &&
+             !(e.reason.rfind("no free room", 0) == 0 && near_a_wall(sc, e.position, e.uavs)))
       v.push_back({"rejected-without-cause", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
                                                          e.uavs, e.position[0], e.position[1], e.reason)});
   }

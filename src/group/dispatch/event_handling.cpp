@@ -14,7 +14,20 @@ namespace ef::dispatch {
 const char* to_string(QueuePolicy policy) { return policy == QueuePolicy::hold ? "hold" : "wait"; }
 
 EventHandling::EventHandling(const Grid& grid, DispatchConfig config, std::optional<FreeSpace> space)
-    : grid_(grid), space_(space ? std::move(*space) : FreeSpace(grid, {}, 0.0)), config_(config), field_(grid) {}
+    : grid_(grid),
+      space_(space ? std::move(*space) : FreeSpace(grid, {}, 0.0)),
+      open_(grid, space_.obstacles(), 0.0),
+      config_(config),
+      field_(grid) {}
+
+std::vector<Vec3> EventHandling::place(const Vec3& centre, int uavs, const std::vector<Vec3>& claimed,
+                                       double spacing) const {
+  auto slots = place_slots(space_, centre, uavs, config_.separation, claimed, spacing);
+  if (slots.empty() && space_.clearance() > 0.0 &&
+      place_slots(space_, centre, uavs, config_.separation, {}, spacing).empty())
+    slots = place_slots(open_, centre, uavs, config_.separation, claimed, spacing);
+  return slots;
+}
 
 std::optional<std::string> EventHandling::check(const Event& event, int active_vehicles) const {
   for (int d = 0; d < 3; ++d)
@@ -24,7 +37,7 @@ std::optional<std::string> EventHandling::check(const Event& event, int active_v
   if (event.uavs < 1) return fmt::format("it needs {} UAVs; at least 1 is required", event.uavs);
   if (event.uavs > active_vehicles)
     return fmt::format("it needs {} UAVs but only {} are in service", event.uavs, active_vehicles);
-  if (place_slots(space_, event.position, event.uavs, config_.separation, {}).empty())
+  if (place(event.position, event.uavs, {}, config_.separation).empty())
     return fmt::format("no free room for {} slots {} m apart around it", event.uavs, config_.separation);
   return std::nullopt;
 }
@@ -144,17 +157,14 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
     if (unclaimed) {
       // Placed against what is claimed now; an event that cannot be placed yet waits, keeping its
       // place, and does not hold up the events behind it.
-      auto slots =
-          place_slots(space_, entry.event.position, entry.event.uavs, config_.separation, claimed, config_.slot_spacing);
+      auto slots = place(entry.event.position, entry.event.uavs, claimed, config_.slot_spacing);
       if (slots.empty()) {
         // Claims of other events are released when they end; the positions of UAVs out of service stay.
         // An event that those alone leave no room for would wait for ever: it is rejected.
         std::vector<Vec3> held;
         for (std::size_t v = 0; v < n; ++v)
           if (!fleet.active[v]) held.push_back(fleet.positions[v]);
-        if (!held.empty() && place_slots(space_, entry.event.position, entry.event.uavs, config_.separation, held,
-                                         config_.slot_spacing)
-                                 .empty()) {
+        if (!held.empty() && place(entry.event.position, entry.event.uavs, held, config_.slot_spacing).empty()) {
           out.rejected.emplace_back(entry.event.id, "no room for its slots beside the UAVs out of service");
           queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(k));
           continue;
@@ -180,8 +190,11 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
         if (!taken) continue;
         std::vector<Vec3> others = claimed;
         if (auto it = std::find(others.begin(), others.end(), entry.slots[s]); it != others.end()) others.erase(it);
-        const auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, others,
-                                        spacing, entry.slots[s]);
+        auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, others, spacing,
+                                  entry.slots[s]);
+        if (!moved)
+          moved = replace_slot(open_, entry.event.position, entry.event.uavs, config_.separation, others, spacing,
+                               entry.slots[s]);
         if (!moved) {
           placed = false;
           break;

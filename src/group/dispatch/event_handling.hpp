@@ -102,8 +102,13 @@ class EventHandling {
   void insert(Entry entry);
   // The slots of events being served or flown to, and the positions of UAVs out of service.
   std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
+  // Slots where the walls' clearance holds (space_), or, where that leaves no room even with nothing
+  // claimed (a narrow passage), anywhere in the free part of the domain (open_): the UAVs then stop at
+  // the clearance, within arrival_radius of such a slot.
+  std::vector<Vec3> place(const Vec3& centre, int uavs, const std::vector<Vec3>& claimed, double spacing) const;
   Grid grid_;
   FreeSpace space_;
+  FreeSpace open_;
   DispatchConfig config_;
   planning::TravelField field_;
   std::vector<Entry> queue_;     // waiting for UAVs, in (time, id) order
