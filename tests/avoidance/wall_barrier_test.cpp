@@ -1,8 +1,9 @@
 // The safety filter's wall barrier (FreeSpace): a lone vehicle flown with the full quadcopter model along
 // paths that run out of the domain, through an obstacle box and through blocked cells stays inside the
-// free part at every 1 ms step; a vehicle pressed against a wall by a neighbour keeps the wall's condition
+// free part at every 1 ms step; a vehicle pressed against the walls by its neighbours (a sweep of sides and
+// corners, random crowds near the sides and a box, and flown) keeps every wall's condition
 // dh/dt >= -gamma_w h_w (the walls win). Each with the negative control: without the walls the same run
-// leaves the free part, the same command breaks the condition. Distances are judged by brute force
+// leaves the free part, the same commands break the condition. Distances are judged by brute force
 // (tests/core/brute_walls.hpp).
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 #include "../core/brute_walls.hpp"
 #include "core/free_space.hpp"
 #include "core/grid.hpp"
+#include "core/rng.hpp"
 #include "core/scenario.hpp"
 #include "individual/avoidance/avoidance_config.hpp"
 #include "individual/avoidance/safety_filter.hpp"
@@ -110,16 +112,21 @@ TEST(WallBarrier, ALoneVehicleFlownOutOfTheFreePartStaysIn) {
   }
 }
 
-// The wall condition for one command: n . v >= -gamma_w (d - clearance) for the domain side x = 0 (n = +x),
-// with v = v_sp + k (p_sp - p), the velocity the position loop will command.
+// The wall condition for one command against each side of the domain [0, 6] x [0, 4]: the smallest
+// n . v + gamma_w (d - clearance) over the sides (>= 0: dh/dt >= -gamma_w h_w holds for every side), with
+// v = v_sp + k (p_sp - p), the velocity the position loop will command.
 double wall_slack(const AvoidanceConfig& config, const VehicleState& state, const Setpoint& sp, double clearance) {
-  const Vec3 command = sp.velocity + config.position_gain * (sp.position - state.position);
-  return command.x() + config.wall_gain * (state.position.x() - clearance);
+  const Vec3 v = sp.velocity + config.position_gain * (sp.position - state.position);
+  const Vec3& p = state.position;
+  const double g = config.wall_gain;
+  return std::min({v.x() + g * (p.x() - clearance), -v.x() + g * (6.0 - p.x() - clearance),
+                   v.y() + g * (p.y() - clearance), -v.y() + g * (4.0 - p.y() - clearance)});
 }
 
-// A vehicle next to the domain's side x = 0 and a neighbour inside its safety distance on the open side,
-// closing in (passive: the vehicle answers for all of it; or active, with a reference towards it). Every
-// neighbour constraint asks the vehicle to move towards the wall; with the walls it must not.
+// A vehicle next to the domain's side x = 0, or in its corner (0, 0), and one or two neighbours inside its
+// safety distance on the open side, closing in (passive: the vehicle answers for all of it; or active, with
+// a reference towards it). The neighbours' constraints ask the vehicle to move into the wall; with the walls
+// it must not (the walls win where both cannot hold).
 TEST(WallBarrier, AVehiclePinnedBetweenAWallAndANeighbourKeepsTheWall) {
   const Grid grid(2, {0, 0, 0}, {6, 4, 0}, {12, 8, 1});
   AvoidanceConfig config;
@@ -129,48 +136,60 @@ TEST(WallBarrier, AVehiclePinnedBetweenAWallAndANeighbourKeepsTheWall) {
   SafetyFilter walled(config, space), open(config);
   int checked = 0, broken_without = 0, capped_inside = 0;
   double worst_capped = 0.0;
-  for (const double x : {0.01, 0.04, 0.05, 0.07, 0.1, 0.2})
-    for (const double gap : {0.15, 0.3, 0.45, 0.52})
-      for (const double degrees : {0.0, 25.0, -25.0, 55.0})
-        for (const double closing : {0.0, 0.4, 1.0})
-          for (const bool passive : {true, false}) {
-            const double a = degrees * std::numbers::pi / 180.0;
-            std::vector<VehicleState> states(2);
-            std::vector<Setpoint> setpoints(2);
-            states[0].position = Vec3(x, 2.0, 1.0);
-            const Vec3 towards(-std::cos(a), -std::sin(a), 0.0);  // from the neighbour to the vehicle
-            states[1].position = states[0].position - gap * towards;
-            states[1].velocity = closing * towards;
-            setpoints[0].position = states[0].position;  // holding its place
-            setpoints[1].position = states[1].position;
-            setpoints[1].velocity = closing * towards;
-            const std::vector<std::uint8_t> marks{0, static_cast<std::uint8_t>(passive ? 1 : 0)};
-            const auto reference = setpoints;
-            std::vector<Setpoint> with = reference, without = reference;
-            walled.filter(states, with, marks);
-            open.filter(states, without, marks);
-            const double slack = wall_slack(config, states[0], with[0], clearance);
-            const Vec3 command = with[0].velocity + config.position_gain * (with[0].position - states[0].position);
-            const std::string where = "x " + std::to_string(x) + " gap " + std::to_string(gap) + " angle " +
-                                      std::to_string(degrees) + " closing " + std::to_string(closing) +
-                                      (passive ? " passive" : " active");
-            if (x >= clearance || command.norm() < config.max_speed - 1e-9) {
-              EXPECT_GE(slack, -1e-7) << where << ": command (" << command.transpose() << ")";
-            } else {
-              // Inside the clearance a command capped at max_speed (filter_setpoint scales it towards zero)
-              // may leave less than the wall's positive bound; it must still move away from the wall.
-              EXPECT_GT(command.x(), 0.0) << where << ": command (" << command.transpose() << ")";
-              ++capped_inside;
-              worst_capped = std::min(worst_capped, slack);
-            }
-            broken_without += wall_slack(config, states[0], without[0], clearance) < -1e-3;
-            ++checked;
-          }
-  EXPECT_EQ(checked, 6 * 4 * 4 * 3 * 2);
+  for (const bool corner : {false, true})
+    for (const int neighbours : {1, 2})
+      for (const double x : {0.01, 0.04, 0.05, 0.07, 0.1, 0.2})
+        for (const double gap : {0.15, 0.3, 0.45, 0.52})
+          for (const double degrees : {0.0, 25.0, -25.0, 55.0})
+            for (const double closing : {0.0, 0.4, 1.0})
+              for (const bool passive : {true, false}) {
+                const std::size_t n = 1 + static_cast<std::size_t>(neighbours);
+                std::vector<VehicleState> states(n);
+                std::vector<Setpoint> setpoints(n);
+                states[0].position = Vec3(x, corner ? x : 2.0, 1.0);
+                setpoints[0].position = states[0].position;  // holding its place
+                for (std::size_t j = 1; j < n; ++j) {
+                  // Straight out of the side (or the corner's diagonal), turned by `degrees`; the second
+                  // neighbour 40 degrees further round.
+                  const double a = (degrees + (corner ? 45.0 : 0.0) + 40.0 * static_cast<double>(j - 1)) *
+                                   std::numbers::pi / 180.0;
+                  const Vec3 towards(-std::cos(a), -std::sin(a), 0.0);  // from the neighbour to the vehicle
+                  states[j].position = states[0].position - gap * towards;
+                  states[j].velocity = closing * towards;
+                  setpoints[j].position = states[j].position;
+                  setpoints[j].velocity = closing * towards;
+                }
+                std::vector<std::uint8_t> marks(n, passive ? 1 : 0);
+                marks[0] = 0;
+                std::vector<Setpoint> with = setpoints, without = setpoints;
+                walled.filter(states, with, marks);
+                open.filter(states, without, marks);
+                const double slack = wall_slack(config, states[0], with[0], clearance);
+                const Vec3 command = with[0].velocity + config.position_gain * (with[0].position - states[0].position);
+                const std::string where = std::string(corner ? "corner" : "side") + ", " +
+                                          std::to_string(neighbours) + " neighbours, x " + std::to_string(x) +
+                                          " gap " + std::to_string(gap) + " angle " + std::to_string(degrees) +
+                                          " closing " + std::to_string(closing) + (passive ? " passive" : " active");
+                if (x >= clearance || command.norm() < config.max_speed - 1e-9) {
+                  EXPECT_GE(slack, -1e-7) << where << ": command (" << command.transpose() << ")";
+                } else {
+                  // Inside the clearance a command capped at max_speed (filter_setpoint scales it towards
+                  // zero) may leave less than the wall's positive bound; it must still move away from it.
+                  EXPECT_GT(command.x(), 0.0) << where << ": command (" << command.transpose() << ")";
+                  if (corner) {
+                    EXPECT_GT(command.y(), 0.0) << where << ": command (" << command.transpose() << ")";
+                  }
+                  ++capped_inside;
+                  worst_capped = std::min(worst_capped, slack);
+                }
+                broken_without += wall_slack(config, states[0], without[0], clearance) < -1e-3;
+                ++checked;
+              }
+  EXPECT_EQ(checked, 2 * 2 * 6 * 4 * 4 * 3 * 2);
   // The negative control: without the walls the neighbours push it through the wall's condition.
   EXPECT_GT(broken_without, checked / 4);
-  std::printf("[ pinned ] %d commands keep the wall (%d inside the clearance capped at max_speed, short of the "
-              "bound by %.4f m/s at most, moving away); without the walls %d break its condition\n",
+  std::printf("[ pinned ] %d commands keep the walls (%d inside the clearance capped at max_speed, short of the "
+              "bound by %.4f m/s at most, moving away); without the walls %d break their condition\n",
               checked, capped_inside, -worst_capped, broken_without);
 }
 
@@ -216,5 +235,77 @@ TEST(WallBarrier, AFlownVehiclePinnedByANeighbourStaysInTheDomain) {
   }
 }
 
+
+// Random crowds of one to three neighbours (passive or not, within 0.1 to 0.55 m, closing in at up to 1 m/s)
+// around a vehicle within 0.2 m of the domain's sides or of a box: every wall's condition holds, the walls'
+// own (the domain's sides and the box as a whole, d/dt dist = n . v with n from the box's nearest point).
+// Where the neighbours' constraints and the walls' cannot all hold, this is the walls winning.
+double worst_wall_slack(const AvoidanceConfig& config, const std::vector<Box>& boxes, double c, const Vec3& p,
+                        const Vec3& v) {
+  const double g = config.wall_gain;
+  double worst = std::min({v.x() + g * (p.x() - c), -v.x() + g * (6.0 - p.x() - c), v.y() + g * (p.y() - c),
+                           -v.y() + g * (4.0 - p.y() - c)});
+  for (const Box& b : boxes) {
+    const Vec3 q(std::clamp(p.x(), b.min.x(), b.max.x()), std::clamp(p.y(), b.min.y(), b.max.y()), p.z());
+    const double d = (p - q).norm();
+    worst = std::min(worst, (p - q).dot(v) / d + g * (d - c));
+  }
+  return worst;
+}
+
+TEST(WallBarrier, RandomCrowdsPressingAVehicleAgainstTheWallsKeepEveryWall) {
+  const Grid grid(2, {0, 0, 0}, {6, 4, 0}, {12, 8, 1});
+  const std::vector<Box> boxes{Box{Vec3(2.0, 1.5, 0), Vec3(2.6, 2.3, 0)}};
+  AvoidanceConfig config;
+  const auto space = std::make_shared<const FreeSpace>(grid, boxes, config.wall_clearance);
+  const BruteWalls brute(grid, boxes);
+  const double c = space->clearance();
+  SafetyFilter walled(config, space), open(config);
+  int checked = 0, capped_inside = 0, broken_without = 0;
+  double worst_capped = 0.0;
+  for (std::uint64_t seed = 1; seed <= 4000; ++seed) {
+    Rng rng(seed);
+    Vec3 p;
+    do {
+      p = Vec3(rng.uniform(0, 6), rng.uniform(0, 4), 1.0);
+    } while (brute.in_solid(p) || brute.distance(p) > 0.2);
+    const std::size_t n = 2 + rng.below(3);
+    std::vector<VehicleState> states(n);
+    std::vector<Setpoint> setpoints(n);
+    std::vector<std::uint8_t> marks(n, 0);
+    states[0].position = p;
+    setpoints[0].position = p + Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), 0.0);
+    setpoints[0].velocity = Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.0);
+    for (std::size_t j = 1; j < n; ++j) {
+      const double a = rng.uniform(0, 2 * std::numbers::pi), r = rng.uniform(0.1, 0.55);
+      states[j].position = p + r * Vec3(std::cos(a), std::sin(a), 0.0);
+      states[j].velocity = rng.uniform(0.0, 1.0) * (p - states[j].position).normalized();
+      setpoints[j].position = states[j].position;
+      setpoints[j].velocity = states[j].velocity;
+      marks[j] = rng.uniform() < 0.5;
+    }
+    std::vector<Setpoint> with = setpoints, without = setpoints;
+    walled.filter(states, with, marks);
+    open.filter(states, without, marks);
+    const Vec3 v = with[0].velocity + config.position_gain * (with[0].position - p);
+    const double worst = worst_wall_slack(config, boxes, c, p, v);
+    if (brute.distance(p) < c && v.norm() > config.max_speed - 1e-9) {
+      // The cap's case (see above): scaled towards zero, the command still moves away from every wall it is
+      // inside the clearance of, and keeps the others' condition, so that the slack is at least -gamma_w c.
+      EXPECT_GE(worst, -config.wall_gain * c - 1e-7) << "seed " << seed << " at " << p.transpose();
+      worst_capped = std::min(worst_capped, worst);
+      ++capped_inside;
+    } else {
+      EXPECT_GE(worst, -1e-7) << "seed " << seed << " at " << p.transpose() << ": command (" << v.transpose() << ")";
+    }
+    const Vec3 v_open = without[0].velocity + config.position_gain * (without[0].position - p);
+    broken_without += worst_wall_slack(config, boxes, c, p, v_open) < -1e-3;
+    ++checked;
+  }
+  EXPECT_GT(broken_without, checked / 4);  // the negative control
+  std::printf("[ random pinned ] %d commands keep every wall (%d inside the clearance and capped at max_speed: "
+              "short of the bound by %.4f m/s at most); without the walls %d break a wall's condition\n",
+              checked, capped_inside, -worst_capped, broken_without);
+}
 }  // namespace
 }  // namespace ef::avoidance
