@@ -32,8 +32,11 @@ std::vector<Vec3> plan_flight_path(const Grid& grid, const FlightFrame& frame, G
     if (!result.found) return {};
     out = flight_waypoints(grid, result.waypoints, frame.altitude);
     if (out.empty()) return {};
+    // The legs as flown, from `from` and to `goal`: where they are clear the shortcut stays (the centres
+    // of the end cells, which the shortcut joins, are not flown).
+    const auto flown = [&](std::size_t k) { return k == 0 ? from : k + 1 == out.size() ? goal : out[k]; };
     bool kept = true;
-    for (std::size_t k = 1; k < out.size() && kept; ++k) kept = clear(out[k - 1], out[k]);
+    for (std::size_t k = 1; k < out.size() && kept; ++k) kept = clear(flown(k - 1), flown(k));
     if (!kept) {
       // The shortcut passes too near a wall: shortcut the grid path again, each leg as far as it stays
       // clear (the grid path's own steps always do: they keep half a cell from every blocked cell).
@@ -47,6 +50,8 @@ std::vector<Vec3> plan_flight_path(const Grid& grid, const FlightFrame& frame, G
         i = j;
       }
     }
+    // One cell (from and goal in it, the direct leg not clear): its centre stands for both ends.
+    if (out.size() == 1) out.push_back(out.front());
     const Vec3 first = out.front(), last = out.back();
     out.front() = from;
     out.back() = goal;
