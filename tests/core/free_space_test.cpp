@@ -20,6 +20,13 @@
 namespace ef {
 namespace {
 
+// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
+#ifdef NDEBUG
+constexpr int kShare = 1;
+#else
+constexpr int kShare = 3;
+#endif
+
 using testing_walls::BruteWalls;
 
 struct World {
@@ -203,16 +210,16 @@ void check_world(int dims, std::uint64_t seed, Visited& v) {
 
 TEST(FreeSpace, TwoDimensionsAgreeWithBruteForce) {
   Visited v;
-  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 60 / kShare; ++seed) {
     check_world(2, seed, v);
     if (HasFatalFailure()) return;
   }
-  EXPECT_GT(v.distances, 5000);
-  EXPECT_GT(v.inside, 3000);
-  EXPECT_GT(v.clamped, 3000);
-  EXPECT_GT(v.walls, 5000);
-  EXPECT_GT(v.segments_clear, 300);
-  EXPECT_GT(v.segments_blocked, 300);
+  EXPECT_GT(v.distances, 5000 / kShare);
+  EXPECT_GT(v.inside, 3000 / kShare);
+  EXPECT_GT(v.clamped, 3000 / kShare);
+  EXPECT_GT(v.walls, 5000 / kShare);
+  EXPECT_GT(v.segments_clear, 300 / kShare);
+  EXPECT_GT(v.segments_blocked, 300 / kShare);
   std::printf("[ 2-D ] %d distances, %d points in solids or outside, %d clamped, %d walls, %d clear and %d blocked "
               "segments; %d worlds without a clear cell centre\n",
               v.distances, v.inside, v.clamped, v.walls, v.segments_clear, v.segments_blocked, v.without_clear_centre);
@@ -220,14 +227,14 @@ TEST(FreeSpace, TwoDimensionsAgreeWithBruteForce) {
 
 TEST(FreeSpace, OneDimensionAgreesWithBruteForce) {
   Visited v;
-  for (std::uint64_t seed = 101; seed <= 160; ++seed) {
+  for (std::uint64_t seed = 101; seed <= 100 + 60 / kShare; ++seed) {
     check_world(1, seed, v);
     if (HasFatalFailure()) return;
   }
-  EXPECT_GT(v.distances, 3000);
-  EXPECT_GT(v.clamped, 3000);
-  EXPECT_GT(v.segments_clear, 100);
-  EXPECT_GT(v.segments_blocked, 100);
+  EXPECT_GT(v.distances, 3000 / kShare);
+  EXPECT_GT(v.clamped, 3000 / kShare);
+  EXPECT_GT(v.segments_clear, 100 / kShare);
+  EXPECT_GT(v.segments_blocked, 100 / kShare);
   std::printf("[ 1-D ] %d distances, %d points in solids or outside, %d clamped, %d clear and %d blocked segments; "
               "%d worlds without a clear cell centre\n",
               v.distances, v.inside, v.clamped, v.segments_clear, v.segments_blocked, v.without_clear_centre);
@@ -235,14 +242,14 @@ TEST(FreeSpace, OneDimensionAgreesWithBruteForce) {
 
 TEST(FreeSpace, ThreeDimensionsAgreeWithBruteForce) {
   Visited v;
-  for (std::uint64_t seed = 201; seed <= 240; ++seed) {
+  for (std::uint64_t seed = 201; seed <= 200 + 40 / kShare; ++seed) {
     check_world(3, seed, v);
     if (HasFatalFailure()) return;
   }
-  EXPECT_GT(v.distances, 2000);
-  EXPECT_GT(v.clamped, 3000);
-  EXPECT_GT(v.segments_clear, 100);
-  EXPECT_GT(v.segments_blocked, 100);
+  EXPECT_GT(v.distances, 2000 / kShare);
+  EXPECT_GT(v.clamped, 3000 / kShare);
+  EXPECT_GT(v.segments_clear, 100 / kShare);
+  EXPECT_GT(v.segments_blocked, 100 / kShare);
   std::printf("[ 3-D ] %d distances, %d points in solids or outside, %d clamped, %d clear and %d blocked segments; "
               "%d worlds without a clear cell centre\n",
               v.distances, v.inside, v.clamped, v.segments_clear, v.segments_blocked, v.without_clear_centre);

@@ -27,6 +27,13 @@ using testing_walls::BruteWalls;
 
 namespace {
 
+// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
+#ifdef NDEBUG
+constexpr int kShare = 1;
+#else
+constexpr int kShare = 3;
+#endif
+
 constexpr double kSeparation = 0.5;
 constexpr double kClearance = 0.05;  // the avoidance's wall clearance (AvoidanceConfig::wall_clearance)
 
@@ -105,7 +112,7 @@ std::string breaks_rule(const BruteWalls& brute, const Vec3& centre, int uavs, d
 
 TEST(SlotClearance, EventsPlacedOneAfterAnotherNearWallsKeepEveryRule) {
   int placed = 0, waited = 0, rings = 0, one_by_one = 0, ring_chord_short = 0;
-  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 60 / kShare; ++seed) {
     Rng rng(seed);
     const World w = random_world(rng);
     const BruteWalls brute(w.grid, w.boxes);
@@ -134,10 +141,10 @@ TEST(SlotClearance, EventsPlacedOneAfterAnotherNearWallsKeepEveryRule) {
       claimed.insert(claimed.end(), slots.begin(), slots.end());
     }
   }
-  EXPECT_GT(placed, 400);
-  EXPECT_GT(rings, 150);
-  EXPECT_GT(one_by_one, 20);
-  EXPECT_GT(ring_chord_short, 50);
+  EXPECT_GT(placed, 400 / kShare);
+  EXPECT_GT(rings, 150 / kShare);
+  EXPECT_GT(one_by_one, 20 / kShare);
+  EXPECT_GT(ring_chord_short, 50 / kShare);
   std::printf("[ slots ] %d events placed (%d rings, %d of them narrower than the spacing; %d placed one by one), "
               "%d waiting for room\n",
               placed, rings, ring_chord_short, one_by_one, waited);
@@ -150,7 +157,7 @@ TEST(SlotClearance, EventsPlacedOneAfterAnotherNearWallsKeepEveryRule) {
 // one, no farther from `near` than that point plus delta.
 TEST(SlotClearance, ReplaceSlotFindsAClearPointWhereALatticeDoes) {
   int found = 0, none = 0, compared = 0;
-  for (std::uint64_t seed = 100; seed < 150; ++seed) {
+  for (std::uint64_t seed = 100; seed < 100 + 50 / kShare; ++seed) {
     Rng rng(seed);
     const World w = random_world(rng);
     const BruteWalls brute(w.grid, w.boxes);
@@ -198,9 +205,9 @@ TEST(SlotClearance, ReplaceSlotFindsAClearPointWhereALatticeDoes) {
       }
     }
   }
-  EXPECT_GT(found, 150);
-  EXPECT_GT(none, 20);
-  EXPECT_GT(compared, 100);
+  EXPECT_GT(found, 150 / kShare);
+  EXPECT_GT(none, 20 / kShare);
+  EXPECT_GT(compared, 100 / kShare);
   std::printf("[ replace_slot ] %d found (%d compared with the lattice's nearest), %d none\n", found, compared, none);
 }
 
@@ -208,7 +215,7 @@ TEST(SlotClearance, ReplaceSlotFindsAClearPointWhereALatticeDoes) {
 // clear; without the space (the negative control) some lie nearer than the clearance to a wall.
 TEST(SlotClearance, ResolvedTargetsAreClear) {
   int targets = 0, unclear_without = 0;
-  for (std::uint64_t seed = 200; seed < 260; ++seed) {
+  for (std::uint64_t seed = 200; seed < 200 + 60 / kShare; ++seed) {
     Rng rng(seed);
     const World w = random_world(rng);
     const BruteWalls brute(w.grid, w.boxes);
@@ -238,6 +245,6 @@ TEST(SlotClearance, ResolvedTargetsAreClear) {
       ++targets;
     }
   }
-  EXPECT_GT(unclear_without, 50);
+  EXPECT_GT(unclear_without, 50 / kShare);
   std::printf("[ targets ] %d clear; without the space %d not clear\n", targets, unclear_without);
 }

@@ -23,6 +23,13 @@
 namespace ef::planning {
 namespace {
 
+// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
+#ifdef NDEBUG
+constexpr int kShare = 1;
+#else
+constexpr int kShare = 3;
+#endif
+
 using testing_walls::BruteWalls;
 
 constexpr double kClearance = 0.05;  // the avoidance's wall clearance (AvoidanceConfig::wall_clearance)
@@ -72,7 +79,7 @@ double path_distance(const BruteWalls& brute, const std::vector<Vec3>& path, dou
 // counted and printed, not failed (a limitation of planning on the grid; see the report of this test's commit).
 TEST(FlightPathClearance, EverySegmentKeepsTheClearanceOnRandomMaps) {
   int planned = 0, unreachable = 0, replanned = 0, unchanged = 0, old_broken = 0, near_boxes = 0, with_boxes = 0;
-  for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 80 / kShare; ++seed) {
     Rng rng(seed);
     const Map m = random_map(rng);
     const BruteWalls brute(m.grid, m.boxes), cells(m.grid, {});
@@ -111,10 +118,10 @@ TEST(FlightPathClearance, EverySegmentKeepsTheClearanceOnRandomMaps) {
       replanned += path != plain;
     }
   }
-  EXPECT_GT(planned, 1500);
-  EXPECT_GT(replanned, 100);
-  EXPECT_GT(old_broken, 100);
-  EXPECT_GT(unchanged, 800);
+  EXPECT_GT(planned, 1500 / kShare);
+  EXPECT_GT(replanned, 100 / kShare);
+  EXPECT_GT(old_broken, 100 / kShare);
+  EXPECT_GT(unchanged, 800 / kShare);
   std::printf("[ random maps ] %d paths keep the clearance from the blocked cells and the sides (%d unreachable); "
               "%d differ from the plain path, which broke the clearance %d times; %d plain paths with room to spare "
               "kept as they were. Of the %d paths on maps with boxes, %d pass a box nearer than the clearance\n",
