@@ -100,9 +100,11 @@ TEST(WallBarrier, ALoneVehicleFlownOutOfTheFreePartStaysIn) {
   for (const Case& c : cases) {
     const Flight on = fly(c.path, true, 8.0);
     const Flight off = fly(c.path, false, 8.0);
-    // With the walls: never out, never nearer than 0 to a wall; and it did press against the wall.
+    // With the walls: never out, never nearer than 0 to a wall, and (the clearance absorbing the velocity
+    // tracking's lag) never nearer than half the clearance; and it did press against the wall.
     EXPECT_EQ(on.outside_steps, 0) << c.name << ": steps outside the free part";
     EXPECT_GT(on.closest, 0.0) << c.name;
+    EXPECT_GE(on.closest, 0.5 * avoidance_config(VehicleConfig{}).wall_clearance) << c.name;
     EXPECT_LT(on.closest, 0.1) << c.name << ": the vehicle never came near the wall (the run checks nothing)";
     // Without: the same run leaves the free part.
     EXPECT_GT(off.outside_steps, 100) << c.name << ": the negative control stayed in";
