@@ -26,6 +26,9 @@ inline const std::vector<KnownFailure>& known_failures() {
       // Kept files of the long size (tests/campaign/failures/long-*.yaml), replayed by the regression test.
       {"long", 3, "separation"},
       {"long", 14, "given-up"},
+      {"long", 52, "separation"},
+      {"long", 7, "separation"},
+      {"long", 7, "given-up"},
   };
   return list;
 }
