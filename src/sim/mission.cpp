@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "core/frame.hpp"
 #include "core/messages.hpp"
+#include "individual/avoidance/neighbourhood.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/individual_system.hpp"
 #include "individual/planning/flight_path.hpp"
@@ -94,6 +95,10 @@ struct Mission::Impl {
   std::vector<Setpoint> unfiltered;   // the followers' set-points before the safety filter (flight log)
   std::vector<std::uint8_t> passive;  // per flying UAV: landing (ignores its set-point)
   std::vector<int> ids;               // per flying UAV: its vehicle index (the filter's tie-breaks)
+  std::vector<Vec3> commands;         // per flying UAV: what its position loop commands now
+  // Per vehicle: the velocity its last filtered set-point commands, while it flies them (not landing).
+  std::vector<Vec3> last_command;
+  std::vector<std::uint8_t> has_command;
   std::vector<std::size_t> flying;
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
@@ -195,6 +200,9 @@ struct Mission::Impl {
     setpoints.resize(flying.size());
     passive.resize(flying.size());
     ids.resize(flying.size());
+    commands.resize(flying.size());
+    last_command.resize(uavs.size());
+    has_command.resize(uavs.size(), 0);
     auto t0 = Clock::now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       states[k] = uavs[flying[k]].state();
@@ -202,6 +210,8 @@ struct Mission::Impl {
       // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
       passive[k] = uavs[flying[k]].landing_or_landed() ? 1 : 0;
       ids[k] = states[k].vehicle;
+      const std::size_t v = flying[k];
+      commands[k] = has_command[v] != 0 && passive[k] == 0 ? last_command[v] : states[k].velocity;
     }
     times.following += seconds_since(t0);
     watch_positions.resize(uavs.size());
@@ -216,8 +226,14 @@ struct Mission::Impl {
     watch.list_pairs(watch_positions, watch_velocities, watch_counted);
     if (flight_log) unfiltered = setpoints;
     t0 = Clock::now();
-    filter.filter(states, setpoints, passive, ids);
+    filter.filter(states, setpoints, passive, ids, commands);
     times.avoidance += seconds_since(t0);
+    std::fill(has_command.begin(), has_command.end(), 0);
+    for (std::size_t k = 0; k < flying.size(); ++k) {
+      if (passive[k] != 0) continue;
+      last_command[flying[k]] = avoidance::commanded_velocity(filter.config(), states[k], setpoints[k]);
+      has_command[flying[k]] = 1;
+    }
     const double t = now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       const std::size_t v = flying[k];

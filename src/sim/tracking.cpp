@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "individual/avoidance/neighbourhood.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "individual/following/path_follower.hpp"
@@ -55,6 +56,7 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
   const int steps_per_sample = std::max(1, static_cast<int>(std::lround(1.0 / (options.sample_rate * control::FlightStack::step_seconds))));
   std::vector<VehicleState> states(n);
   std::vector<Setpoint> setpoints(n);
+  std::vector<Vec3> commands;  // what each position loop commands since the last filter call (none before the first)
   std::vector<double> sum_squares(n, 0.0);
   const auto limit_steps = static_cast<long>(std::ceil(time_limit / control::FlightStack::step_seconds));
   long step = 0;
@@ -86,7 +88,11 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
     if (all_done || step >= limit_steps) break;
     if (step % control::FlightStack::position_period == 0) {
       for (std::size_t i = 0; i < n; ++i) setpoints[i] = uavs[i].control();
-      if (options.avoidance) filter.filter(states, setpoints);
+      if (options.avoidance) {
+        filter.filter(states, setpoints, {}, {}, commands);
+        commands.resize(n);
+        for (std::size_t i = 0; i < n; ++i) commands[i] = avoidance::commanded_velocity(avoid, states[i], setpoints[i]);
+      }
     }
     for (std::size_t i = 0; i < n; ++i) uavs[i].step(setpoints[i]);
   }

@@ -68,13 +68,23 @@ TEST(VehicleFilter, EqualsTheBatchedFilterBitForBit) {
       shuffle(ids, rng);
     }
 
+    // Every other seed, each vehicle's current command (the neighbours' credit reads it); else none, and
+    // the measured velocities stand in.
+    const bool with_commands = seed % 2 == 0;
+    std::vector<Vec3> commands;
+    if (with_commands)
+      for (std::size_t i = 0; i < n; ++i)
+        commands.push_back(states[i].velocity + Vec3(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), flat ? 0.0 : rng.uniform(-0.2, 0.2)));
+
     std::vector<Setpoint> batched = references;
     SafetyFilter filter(config);
-    filter.filter(states, batched, marks, index_ids ? std::span<const int>() : std::span<const int>(ids));
+    filter.filter(states, batched, marks, index_ids ? std::span<const int>() : std::span<const int>(ids), commands);
 
     std::vector<NeighbourMessage> messages(n);
-    for (std::size_t i = 0; i < n; ++i)
-      messages[i] = NeighbourMessage{ids[i], states[i], references[i], marks[i] != 0, 1.0, 1.0};
+    for (std::size_t i = 0; i < n; ++i) {
+      messages[i] = NeighbourMessage{ids[i], states[i], references[i], marks[i] != 0, 1.0, 1.0, std::nullopt};
+      if (with_commands) messages[i].command = commands[i];
+    }
     // What vehicle i hears: every other vehicle's message, in an order of its own.
     const auto heard = [&](std::size_t i) {
       std::vector<NeighbourMessage> out;

@@ -99,7 +99,7 @@ TEST(VehicleFilter, EqualsTheBatchedFilterBitForBitWithWalls) {
 
     std::vector<NeighbourMessage> messages(n);
     for (std::size_t i = 0; i < n; ++i)
-      messages[i] = NeighbourMessage{ids[i], states[i], references[i], marks[i] != 0, 1.0, 1.0};
+      messages[i] = NeighbourMessage{ids[i], states[i], references[i], marks[i] != 0, 1.0, 1.0, std::nullopt};
     // What vehicle i hears: every other vehicle's message, in an order of its own.
     const auto heard = [&](std::size_t i) {
       std::vector<NeighbourMessage> out;

@@ -13,7 +13,7 @@ struct AvoidanceConfig {
   double margin = 0.03;
   // gamma of the barrier condition dh/dt >= -gamma h (1/s). Kept at or below 1/(4 tau) for a velocity
   // response with time constant tau, so that the closing motion decays without overshoot.
-  double barrier_gain = 1.2;
+  double barrier_gain = 1.4;
   // k_p / k_d of the position loop that turns a set-point into a commanded velocity,
   // v = v_sp + (k_p / k_d)(p_sp - p).
   double position_gain = 2.0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -12,6 +13,11 @@
 namespace ef::avoidance {
 
 namespace {
+// Pairs whose direction is at least this steep (its z component) get the vertical share (below).
+constexpr double kStacked = 0.3;
+// The vertical approach speed the vertical share always allows (m/s).
+constexpr double kSlowVertical = 0.3;
+
 // True when v meets every half-space (to the projection's own tolerance).
 bool meets(const Vec3& v, std::span<const HalfSpace> constraints) {
   return std::all_of(constraints.begin(), constraints.end(),
@@ -26,6 +32,7 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
   std::array<HalfSpace, kMaxConstraints> constraints;
   std::array<int, kMaxConstraints> constraint_neighbour{};   // the id of constraints[k]'s neighbour
   std::array<double, kMaxConstraints> constraint_distance{};  // and |p_i - p_j|
+  std::array<std::uint8_t, kMaxConstraints> vertical_share{};  // 1: the vertical share of the pair before it
   std::size_t count = 0;
   double blocking = 0.0;
   const double right_hand_angle =
@@ -61,19 +68,38 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     // length: a half-space that holds for every |v| <= 2 |desired| cannot bind.
     if (!alone && 0.5 * gamma * h > 2.0 * desired_speed + 1e-9) continue;
     // dh/dt = away . (v_i - v_j) >= -gamma h, shared between the two: i answers for half of it, given
-    // j's measured motion (a neighbour moving out of the way lets a queue move on). Against a passive
-    // j, i answers for all of it, j's motion towards i included.
-    // The credit shrinks with how much j means to slow down: its commanded speed over its measured
-    // one (a neighbour braking to a stop gives none; one that keeps its speed gives all of it).
+    // j's motion away from i (a neighbour moving out of the way lets a queue move on: the credit). Against
+    // a passive j, i answers for all of it, j's measured motion towards i included.
+    // The credit is j's *commanded* motion away (its last filtered set-point's velocity), not its measured
+    // one: a neighbour told to brake or to turn is still moving away for a velocity time constant after
+    // its command has stopped, and a credit from the measured velocity then closes the pair by the lag
+    // (docs/avoidance.md, "The neighbour's credit"). Inside the safety distance it fades out, to none at
+    // the separation itself.
     const Vec3& vj = fleet.states[j].velocity;
-    const double measured_j = vj.norm();
-    const double intent = measured_j > 1e-9 ? std::min(1.0, fleet.nominal[j].norm() / measured_j) : 1.0;
-    const double neighbour = std::min(0.0, away.dot(vj)) * intent;
+    const double inside = std::clamp(1.0 + h / c.margin, 0.0, 1.0);
+    const double neighbour = std::min(0.0, away.dot(fleet.command(j))) * inside;
     const double bound = alone ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
     if (bound < -2.0 * desired_speed - 1e-9) continue;  // the same argument
     constraint_neighbour[count] = fleet.ids[j];
     constraint_distance[count] = distance;
     constraints[count++] = {away, bound};
+    // The vertical share. The climb rate answers a new command faster than the horizontal velocity, which
+    // must tilt the vehicle first, so a command that meets the pair's condition by a sideways swerve while
+    // it closes in vertically breaks it until the swerve is flown. Where the pair is stacked enough for
+    // that to matter, the vertical part of the command must meet the condition alone, with the horizontal
+    // velocity as measured.
+    if (std::abs(away.z()) > kStacked) {
+      const Vec3& vi = fleet.states[i].velocity;
+      const double horizontal = away.x() * vi.x() + away.y() * vi.y();
+      constraint_neighbour[count] = fleet.ids[j];
+      constraint_distance[count] = distance;
+      vertical_share[count] = 1;
+      // Never stricter than a slow vertical approach (kSlowVertical): it stops a fast one, never asks for a
+      // vertical escape from a horizontal approach, and leaves the final metres into a slot to the pair's
+      // condition (a slow approach lags little).
+      constraints[count++] = {Vec3(0.0, 0.0, away.z() > 0.0 ? 1.0 : -1.0),
+                              std::min(-kSlowVertical, (bound - horizontal) / std::abs(away.z()))};
+    }
     // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead;
     // 0 beyond right_hand_range or when not closing in). Branch-free: it runs for every constraint.
     const double proximity = std::clamp((c.right_hand_range - distance) * proximity_scale, 0.0, 1.0);
@@ -111,12 +137,13 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     // The walls and the neighbours cannot all hold (i already inside a margin from several sides): the walls
     // win. The neighbours' constraints go, the farthest first, until what is left holds with the walls;
     // the neighbours keep their own share of every pair.
-    std::array<std::size_t, kMaxNeighbours> order{};
+    std::array<std::size_t, kMaxConstraints> order{};
     for (std::size_t k = 0; k < neighbour_count; ++k) order[k] = k;
     std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(neighbour_count),
               [&](std::size_t a, std::size_t b) {
-                return constraint_distance[a] != constraint_distance[b] ? constraint_distance[a] < constraint_distance[b]
-                                                                        : constraint_neighbour[a] < constraint_neighbour[b];
+                if (constraint_distance[a] != constraint_distance[b]) return constraint_distance[a] < constraint_distance[b];
+                return constraint_neighbour[a] != constraint_neighbour[b] ? constraint_neighbour[a] < constraint_neighbour[b]
+                                                                          : a < b;
               });
     std::array<HalfSpace, kMaxConstraints> kept;
     for (std::size_t keep = neighbour_count; keep-- > 0;) {
@@ -138,7 +165,7 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     if (progress < 0.5) {
       double order = 0.0;
       for (std::size_t k = 0; k < count; ++k) {
-        if (constraints[k].normal.dot(desired) < 0.0 && constraint_distance[k] < safety + c.margin + 0.1)
+        if (!vertical_share[k] && constraints[k].normal.dot(desired) < 0.0 && constraint_distance[k] < safety + c.margin + 0.1)
           order += id < constraint_neighbour[k] ? 1.0 : -1.0;
       }
       if (order != 0.0) {

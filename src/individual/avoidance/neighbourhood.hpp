@@ -18,6 +18,9 @@ struct Neighbourhood {
   std::span<const Vec3> positions;       // states[k].position, packed (the grid and the barrier read them)
   std::span<const Setpoint> references;  // the set-points as given: layer 1 reads them while they change
   std::span<const Vec3> nominal;         // commanded_velocity() of each reference
+  // The velocity each vehicle's position loop commands now: its last filtered set-point's (empty, or a
+  // vehicle without one: its measured velocity stands in). A neighbour's credit (barrier.cpp) needs both.
+  std::span<const Vec3> commands;
   std::span<const std::uint8_t> passive;  // empty: none; non-zero: ignores its set-point (landing, say)
   std::span<const int> ids;              // distinct: every tie-break is on them, never on an index
   std::span<const double> authority;     // layer 1's share of each vehicle's passes (pass_authority)
@@ -25,6 +28,7 @@ struct Neighbourhood {
   const FreeSpace* space = nullptr;      // the walls every vehicle keeps its clearance from (none: open)
 
   bool is_passive(std::size_t k) const { return !passive.empty() && passive[k] != 0; }
+  const Vec3& command(std::size_t k) const { return commands.empty() ? states[k].velocity : commands[k]; }
   bool walled() const { return space != nullptr && space->bounded(); }
 };
 

@@ -19,10 +19,12 @@ SafetyFilter::SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpa
 }
 
 void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints,
-                          std::span<const std::uint8_t> passive, std::span<const int> ids) {
+                          std::span<const std::uint8_t> passive, std::span<const int> ids,
+                          std::span<const Vec3> commands) {
   assert(states.size() == setpoints.size());
   assert(passive.empty() || passive.size() == states.size());
   assert(ids.empty() || ids.size() == states.size());
+  assert(commands.empty() || commands.size() == states.size());
   const auto is_passive = [&](std::size_t k) { return !passive.empty() && passive[k] != 0; };
   const std::size_t n = states.size();
   modified_ = 0;
@@ -79,7 +81,7 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
   const auto conflicts = [&](std::size_t i) {
     return std::span<const PassConflict>(pass_.data() + pass_begin_[i], pass_begin_[i + 1] - pass_begin_[i]);
   };
-  const Neighbourhood fleet{states, positions_, references_, nominal_, passive, ids_, authority_, speed_scale_,
+  const Neighbourhood fleet{states, positions_, references_, nominal_, commands, passive, ids_, authority_, speed_scale_,
                             walled ? space_.get() : nullptr};
 
   // Layer 1, steps 1 and 2 of vehicle_filter.hpp for every vehicle. Only the active conflicts are kept

@@ -39,8 +39,12 @@ class SafetyFilter {
   //
   // ids (empty: the index is the id; else one per vehicle, distinct): every tie-break is on them, so that
   // vehicle i's set-point is filter_vehicle()'s for the messages of the others, bit for bit.
+  //
+  // commands (empty, or one per vehicle): the velocity each vehicle's position loop commands now, from its
+  // last filtered set-point (commanded_velocity() of it); empty: the measured velocities stand in.
   void filter(std::span<const VehicleState> states, std::span<Setpoint> setpoints,
-              std::span<const std::uint8_t> passive = {}, std::span<const int> ids = {});
+              std::span<const std::uint8_t> passive = {}, std::span<const int> ids = {},
+              std::span<const Vec3> commands = {});
 
   // How many set-points the last call changed.
   std::size_t modified() const { return modified_; }

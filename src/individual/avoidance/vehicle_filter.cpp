@@ -24,6 +24,7 @@ struct Local {
   std::vector<Vec3> positions;
   std::vector<Setpoint> references;
   std::vector<Vec3> nominal;
+  std::vector<Vec3> commands;
   std::vector<std::uint8_t> passive;
   std::vector<int> ids;
   std::vector<double> authority;
@@ -34,7 +35,7 @@ struct Local {
   const FreeSpace* space = nullptr;
 
   Neighbourhood view() const {
-    return {states, positions, references, nominal, passive, ids, authority, speed_scale, space};
+    return {states, positions, references, nominal, commands, passive, ids, authority, speed_scale, space};
   }
 };
 
@@ -48,6 +49,7 @@ Local gather(const AvoidanceConfig& c, const NeighbourMessage& self, std::span<c
     local.positions.push_back(m.state.position);
     local.references.push_back(m.reference);
     local.nominal.push_back(commanded_velocity(c, m.state, m.reference));
+    local.commands.push_back(m.command.value_or(m.state.velocity));
     local.passive.push_back(m.passive ? 1 : 0);
     local.ids.push_back(m.id);
     local.authority.push_back(m.authority);

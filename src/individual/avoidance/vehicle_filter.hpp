@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <span>
 
 #include "core/messages.hpp"
@@ -29,6 +30,9 @@ struct NeighbourMessage {
   bool passive = false;   // it ignores its set-point (landing, say): its neighbours answer for it
   double authority = 1.0;    // step 1's result (read by steps 2 and 3)
   double speed_scale = 1.0;  // step 2's result (read by step 3)
+  // The velocity its position loop commands now (its last filtered set-point's); without one its measured
+  // velocity stands in.
+  std::optional<Vec3> command;
 };
 
 // Step 1: layer 1's authority of `self`, 1 minus the presence of its second-strongest pass conflict.

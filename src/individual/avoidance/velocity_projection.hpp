@@ -10,10 +10,10 @@
 namespace ef::avoidance {
 
 // Nearest neighbours a vehicle answers for; with the nearest walls (kMaxWalls), the most constraints one
-// projection sees.
+// projection sees: two per neighbour (the pair's barrier and its vertical share, barrier.cpp) and one per wall.
 inline constexpr std::size_t kMaxNeighbours = 16;
 inline constexpr std::size_t kMaxWalls = 8;
-inline constexpr std::size_t kMaxConstraints = kMaxNeighbours + kMaxWalls;
+inline constexpr std::size_t kMaxConstraints = 2 * kMaxNeighbours + kMaxWalls;
 
 struct HalfSpace {
   Vec3 normal;   // unit
