@@ -16,19 +16,17 @@ struct KnownFailure {
 };
 
 inline const std::vector<KnownFailure>& known_failures() {
-  // Found by the CI size, seeds 1-300, on the current code (docs/campaign.md, "Known failures"). Walls are
-  // hard limits since FreeSpace (no bounds or obstacle entry is left of the 109 and 70 seeds before); what
-  // remains is airborne pairs coming closer than the separation by up to 3 cm in crowds.
+  // Found by the CI size, seeds 1-300, and the long size, seeds 1-100, on the current code (docs/campaign.md,
+  // "Known failures"). No seed breaks the separation, the bounds or the obstacles since the barrier's
+  // credit became the neighbour's commanded motion (docs/avoidance.md); what remains is events in corners
+  // and by the walls whose UAVs stay stalled, which the resolution gives up (liveness holds: the mission
+  // ends and the event is rejected with its reason), kept in tests/campaign/failures/long-*.yaml.
   static const std::vector<KnownFailure> list = {
-      {"ci", 56, "separation"},
-      {"ci", 185, "separation"},
-      {"ci", 295, "separation"},
-      // Kept files of the long size (tests/campaign/failures/long-*.yaml), replayed by the regression test.
-      {"long", 3, "separation"},
+      {"long", 5, "given-up"},
       {"long", 14, "given-up"},
-      {"long", 52, "separation"},
-      {"long", 7, "separation"},
-      {"long", 7, "given-up"},
+      {"long", 58, "given-up"},
+      {"long", 73, "given-up"},
+      {"long", 77, "given-up"},
   };
   return list;
 }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -87,6 +88,26 @@ TEST(RandomCrossings, ReplayFileFliesTheSameRun) {
   EXPECT_EQ(direct.min_separation, replay.min_separation);
   EXPECT_EQ(direct.duration, replay.duration);
   EXPECT_EQ(direct.arrival_time, replay.arrival_time);
+}
+
+// The failures these tests found, kept as scenarios (tests/track/crossings/, `eventfleet track FILE`
+// replays each): every one now keeps the separation at every 1 ms step and brings every UAV to its goal
+// within 3x its straight-line time.
+TEST(RandomCrossings, RegressionScenariosKeepSeparationAndArrive) {
+  const std::filesystem::path dir = std::filesystem::path(EVENTFLEET_SOURCE_DIR) / "tests" / "track" / "crossings";
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 3u) << dir;
+  for (const auto& file : files) {
+    const FleetRun run = track_tests::fly_fleet(load_scenario(file), true, kLimitFactor);
+    std::printf("[ regression %s ] %d UAVs, min separation %.4f m, %d late\n", file.filename().c_str(), run.vehicles,
+                run.min_separation, run.late);
+    EXPECT_GE(run.min_separation, 0.5) << file;
+    EXPECT_EQ(run.violation_steps, 0) << file;
+    EXPECT_EQ(run.late, 0) << file << ": " << run.late_list();
+  }
 }
 
 TEST(RandomCrossings, GeneratorKeepsItsSpacingAndLengths) {

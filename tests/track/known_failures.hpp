@@ -18,27 +18,11 @@ struct KnownFailure {
 };
 
 inline const std::vector<KnownFailure>& known_failures() {
-  // Found on main at 4ca7b97 (docs/avoidance.md, "Swaps for every N and random crossings"): the sweep N = 2..32 and
-  // the long crossing size, seeds 1-1000 (the CI size, seeds 1-190, meets 147 and 22).
-  static const std::vector<KnownFailure> list = {
-      // separation: a pair side by side at about one separation while the vertical way out spreads them
-      // in altitude; 1.4-2.2 cm short of it, for up to 1.16 s in all (crossings/swap-17-separation.yaml,
-      // crossings/crossing-147-separation.yaml)
-      {"swap", 17, "separation"},
-      {"swap", 24, "separation"},
-      {"crossing", 147, "separation"},
-      {"crossing", 715, "separation"},
-      // arrival: one UAV 0.8-12 % past its 3x bound (3.03x-3.35x its straight-line time), held near its goal
-      // or on its path by neighbours within about two separations, moving or parked at their own goals
-      // (crossings/crossing-574-arrival.yaml)
-      {"crossing", 22, "arrival"},
-      {"crossing", 298, "arrival"},
-      {"crossing", 418, "arrival"},
-      {"crossing", 573, "arrival"},
-      {"crossing", 574, "arrival"},
-      {"crossing", 967, "arrival"},
-      {"crossing", 993, "arrival"},
-  };
+  // Empty: the sweep N = 2..32 and the long crossing size, seeds 1-1000, keep the separation and the 3x
+  // bound in every run since the barrier's credit became the neighbour's commanded motion (docs/avoidance.md,
+  // "Swaps for every N and random crossings"). The representative scenarios of the failures fixed then stay
+  // in tests/track/crossings/ as regressions.
+  static const std::vector<KnownFailure> list = {};
   return list;
 }
 
