@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -97,8 +98,7 @@ struct Mission::Impl {
   std::vector<int> ids;               // per flying UAV: its vehicle index (the filter's tie-breaks)
   std::vector<Vec3> commands;         // per flying UAV: what its position loop commands now
   // Per vehicle: the velocity its last filtered set-point commands, while it flies them (not landing).
-  std::vector<Vec3> last_command;
-  std::vector<std::uint8_t> has_command;
+  std::vector<std::optional<Vec3>> last_command;
   std::vector<std::size_t> flying;
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
@@ -202,7 +202,6 @@ struct Mission::Impl {
     ids.resize(flying.size());
     commands.resize(flying.size());
     last_command.resize(uavs.size());
-    has_command.resize(uavs.size(), 0);
     auto t0 = Clock::now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       states[k] = uavs[flying[k]].state();
@@ -211,7 +210,7 @@ struct Mission::Impl {
       passive[k] = uavs[flying[k]].landing_or_landed() ? 1 : 0;
       ids[k] = states[k].vehicle;
       const std::size_t v = flying[k];
-      commands[k] = has_command[v] != 0 && passive[k] == 0 ? last_command[v] : states[k].velocity;
+      commands[k] = passive[k] == 0 ? last_command[v].value_or(states[k].velocity) : states[k].velocity;
     }
     times.following += seconds_since(t0);
     watch_positions.resize(uavs.size());
@@ -228,12 +227,9 @@ struct Mission::Impl {
     t0 = Clock::now();
     filter.filter(states, setpoints, passive, ids, commands);
     times.avoidance += seconds_since(t0);
-    std::fill(has_command.begin(), has_command.end(), 0);
-    for (std::size_t k = 0; k < flying.size(); ++k) {
-      if (passive[k] != 0) continue;
-      last_command[flying[k]] = avoidance::commanded_velocity(filter.config(), states[k], setpoints[k]);
-      has_command[flying[k]] = 1;
-    }
+    std::fill(last_command.begin(), last_command.end(), std::nullopt);
+    for (std::size_t k = 0; k < flying.size(); ++k)
+      if (passive[k] == 0) last_command[flying[k]] = avoidance::commanded_velocity(filter.config(), states[k], setpoints[k]);
     const double t = now();
     for (std::size_t k = 0; k < flying.size(); ++k) {
       const std::size_t v = flying[k];

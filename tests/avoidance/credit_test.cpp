@@ -2,6 +2,7 @@
 // credit"), each against the closed form of the pair's condition on two vehicles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "individual/avoidance/neighbourhood.hpp"
@@ -24,25 +25,35 @@ Vec3 command_of(const AvoidanceConfig& c, const std::vector<VehicleState>& state
   return commanded_velocity(c, states[0], sp[0]);
 }
 
+// Vehicle 0 at rest wants 1 m/s straight at vehicle 1, which is `h` beyond the safety distance ahead (+x)
+// and moving away at 0.6 m/s (measured), its reference that motion.
+struct Following {
+  std::vector<VehicleState> states = std::vector<VehicleState>(2);
+  std::vector<Setpoint> wanted = std::vector<Setpoint>(2);
+};
+Following following(const AvoidanceConfig& config, double h) {
+  Following f;
+  f.states[0].position = Vec3(0.0, 0.0, 1.0);
+  f.states[1].position = Vec3(config.safety_distance() + h, 0.0, 1.0);
+  f.states[1].velocity = Vec3(0.6, 0.0, 0.0);
+  f.wanted[0].position = f.states[0].position;
+  f.wanted[0].velocity = Vec3(1.0, 0.0, 0.0);
+  f.wanted[1].position = f.states[1].position;
+  f.wanted[1].velocity = f.states[1].velocity;
+  return f;
+}
+
 // Vehicle 0 follows vehicle 1, which is moving away from it along +x at 0.6 m/s (measured). The credit is
 // what vehicle 1 commands now: told to stop, it gives none, and vehicle 0 closes at no more than
 // gamma h / 2, whatever its measured motion; still commanded away, it lets vehicle 0 follow at its speed.
 TEST(BarrierCredit, IsTheNeighboursCommandedMotionNotItsMeasuredOne) {
   const AvoidanceConfig config = barrier_only();
   const double gamma = config.barrier_gain, h = 0.2;
-  std::vector<VehicleState> states(2);
-  states[0].position = Vec3(0.0, 0.0, 1.0);
-  states[1].position = Vec3(config.safety_distance() + h, 0.0, 1.0);
-  states[1].velocity = Vec3(0.6, 0.0, 0.0);
-  std::vector<Setpoint> wanted(2);
-  wanted[0].position = states[0].position;
-  wanted[0].velocity = Vec3(1.0, 0.0, 0.0);  // straight at vehicle 1
-  wanted[1].position = states[1].position;
-  wanted[1].velocity = states[1].velocity;
+  const Following f = following(config, h);
   const auto closing = [&](const std::vector<Vec3>& commands) {
-    std::vector<Setpoint> sp = wanted;
-    SafetyFilter(config).filter(states, sp, {}, {}, commands);
-    return command_of(config, states, sp).x();  // vehicle 0's speed towards vehicle 1
+    std::vector<Setpoint> sp = f.wanted;
+    SafetyFilter(config).filter(f.states, sp, {}, {}, commands);
+    return command_of(config, f.states, sp).x();  // vehicle 0's speed towards vehicle 1
   };
   // Told to stop (its command 0 while it still moves away): no credit.
   EXPECT_LE(closing({Vec3::Zero(), Vec3::Zero()}), 0.5 * gamma * h + 1e-9);
@@ -61,18 +72,11 @@ TEST(BarrierCredit, FadesOutInsideTheSafetyDistance) {
   const double gamma = config.barrier_gain;
   for (const double inside : {0.0, 0.25, 0.5, 1.0, 1.5}) {  // how far inside, in margins
     const double h = -inside * config.margin;
-    std::vector<VehicleState> states(2);
-    states[0].position = Vec3(0.0, 0.0, 1.0);
-    states[1].position = Vec3(config.safety_distance() + h, 0.0, 1.0);
-    states[1].velocity = Vec3(0.6, 0.0, 0.0);
-    std::vector<Setpoint> sp(2);
-    sp[0].position = states[0].position;
-    sp[0].velocity = Vec3(1.0, 0.0, 0.0);
-    sp[1].position = states[1].position;
-    sp[1].velocity = states[1].velocity;
-    SafetyFilter(config).filter(states, sp);
+    const Following f = following(config, h);
+    std::vector<Setpoint> sp = f.wanted;
+    SafetyFilter(config).filter(f.states, sp);
     const double share = std::max(0.0, 1.0 - inside);
-    EXPECT_NEAR(command_of(config, states, sp).x(), 0.5 * gamma * h + 0.6 * share, 1e-9) << inside << " margins inside";
+    EXPECT_NEAR(command_of(config, f.states, sp).x(), 0.5 * gamma * h + 0.6 * share, 1e-9) << inside << " margins inside";
   }
 }
 

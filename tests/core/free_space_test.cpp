@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "brute_walls.hpp"
+#include "debug_share.hpp"
 #include "core/free_space.hpp"
 #include "core/grid.hpp"
 #include "core/rng.hpp"
@@ -20,12 +21,7 @@
 namespace ef {
 namespace {
 
-// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
-#ifdef NDEBUG
-constexpr int kShare = 1;
-#else
-constexpr int kShare = 3;
-#endif
+using ef::testing::kShare;
 
 using testing_walls::BruteWalls;
 

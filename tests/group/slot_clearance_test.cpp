@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../core/brute_walls.hpp"
+#include "../core/debug_share.hpp"
 #include "core/free_space.hpp"
 #include "core/grid.hpp"
 #include "core/rng.hpp"
@@ -27,12 +28,7 @@ using testing_walls::BruteWalls;
 
 namespace {
 
-// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
-#ifdef NDEBUG
-constexpr int kShare = 1;
-#else
-constexpr int kShare = 3;
-#endif
+using ef::testing::kShare;
 
 constexpr double kSeparation = 0.5;
 constexpr double kClearance = 0.05;  // the avoidance's wall clearance (AvoidanceConfig::wall_clearance)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../core/brute_walls.hpp"
+#include "../core/debug_share.hpp"
 #include "core/free_space.hpp"
 #include "core/frame.hpp"
 #include "core/grid.hpp"
@@ -23,12 +24,7 @@
 namespace ef::planning {
 namespace {
 
-// Debug (+ ASan) builds, without NDEBUG, run a third of the seeds (and expect a third of the counts).
-#ifdef NDEBUG
-constexpr int kShare = 1;
-#else
-constexpr int kShare = 3;
-#endif
+using ef::testing::kShare;
 
 using testing_walls::BruteWalls;
 

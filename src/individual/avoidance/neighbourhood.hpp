@@ -18,8 +18,8 @@ struct Neighbourhood {
   std::span<const Vec3> positions;       // states[k].position, packed (the grid and the barrier read them)
   std::span<const Setpoint> references;  // the set-points as given: layer 1 reads them while they change
   std::span<const Vec3> nominal;         // commanded_velocity() of each reference
-  // The velocity each vehicle's position loop commands now: its last filtered set-point's (empty, or a
-  // vehicle without one: its measured velocity stands in). A neighbour's credit (barrier.cpp) needs both.
+  // The velocity each vehicle's position loop commands now: its last filtered set-point's (empty: the
+  // measured velocities stand in). The barrier credits a neighbour with it (barrier.cpp).
   std::span<const Vec3> commands;
   std::span<const std::uint8_t> passive;  // empty: none; non-zero: ignores its set-point (landing, say)
   std::span<const int> ids;              // distinct: every tie-break is on them, never on an index
