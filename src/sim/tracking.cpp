@@ -29,6 +29,7 @@ TrackResult simulate_track(const Scenario& scenario, const TrackOptions& options
   // The position loop is a PD to acceleration: a = kp (p_sp - p) + kd (v_sp - v), i.e. it steers the
   // velocity towards v_sp + (kp / kd)(p_sp - p) with time constant 1 / kd.
   avoid.position_gain = gains.position.horizontal.kp / gains.position.horizontal.kd;
+  avoid.acceleration_gain = 1.0 / gains.position.horizontal.kd;
   avoidance::SafetyFilter filter(avoid);
 
   const std::size_t n = scenario.paths.size();

@@ -80,6 +80,26 @@ TEST(BarrierCredit, FadesOutInsideTheSafetyDistance) {
   }
 }
 
+// The credit is judged `credit_lag` ahead at the pair's measured closing speed: vehicle 1 commanded away
+// at 0.6 m/s while the pair still closes (its command not flown yet) gives less credit, and none once the
+// distance so judged is a margin inside the safety distance. Closed form:
+// closing <= gamma h / 2 + 0.6 clamp(1 + (h - lag c) / margin, 0, 1), c the measured closing speed.
+TEST(BarrierCredit, IsWithdrawnWhileThePairClosesFasterThanTheCommandsSay) {
+  const AvoidanceConfig config = barrier_only();
+  const double gamma = config.barrier_gain, h = 0.01;
+  for (const double measured : {0.0, 0.05, 0.1, 0.2, 0.4}) {  // vehicle 1's measured speed towards vehicle 0
+    Following f = following(config, h);
+    f.states[1].velocity = Vec3(-measured, 0.0, 0.0);
+    std::vector<Setpoint> sp = f.wanted;
+    SafetyFilter(config).filter(f.states, sp, {}, {}, std::vector<Vec3>{Vec3::Zero(), Vec3(0.6, 0.0, 0.0)});
+    const double share = std::clamp(1.0 + (h - config.credit_lag * measured) / config.margin, 0.0, 1.0);
+    EXPECT_NEAR(command_of(config, f.states, sp).x(), 0.5 * gamma * h + 0.6 * share, 1e-9) << measured << " m/s";
+    if (measured >= 0.2) {
+      EXPECT_NEAR(command_of(config, f.states, sp).x(), 0.5 * gamma * h, 1e-9) << "no credit";
+    }
+  }
+}
+
 // Vehicle 0 sinks back to its altitude onto vehicle 1, which is below it and to one side. The pair's
 // condition alone lets it keep sinking at 0.37 m/s by swerving sideways, a swerve the vehicle cannot fly
 // before it has tilted; the vertical share holds the descent to 0.3 m/s while it has not begun.

@@ -17,23 +17,16 @@ struct KnownFailure {
 
 inline const std::vector<KnownFailure>& known_failures() {
   // Found by the CI size, seeds 1-300, and the long size, seeds 1-100, on the current code (docs/campaign.md,
-  // "Known failures"). No seed of these sizes breaks the separation, the bounds or the obstacles since the
-  // barrier's credit became the neighbour's commanded motion (docs/avoidance.md); what remains is events in corners
-  // and by the walls whose UAVs stay stalled, which the resolution gives up (liveness holds: the mission
-  // ends and the event is rejected with its reason), kept in tests/campaign/failures/long-*.yaml.
-  // The nightly size (CI seeds 1-10 000) still finds five seeds with a pair below the separation, by at
-  // most 4.2 mm (tests/campaign/failures/ci-*.yaml).
+  // "Known failures"). No seed of these sizes, nor of the nightly size (CI seeds 1-10 000), breaks the
+  // separation, the bounds or the obstacles since the barrier counts the set-point's feed-forward
+  // acceleration, judges the neighbour's credit a lag ahead and counts again the neighbours a push meets
+  // (docs/avoidance.md). What remains is m = 3-4 events by walls and obstacles whose UAVs stay stalled,
+  // which the resolution gives up (liveness holds: the mission ends and the event is rejected with its
+  // reason), kept in tests/campaign/failures/long-*.yaml.
   static const std::vector<KnownFailure> list = {
-      {"ci", 2633, "separation"},
-      {"ci", 4914, "separation"},
-      {"ci", 6471, "separation"},
-      {"ci", 7625, "separation"},
-      {"ci", 9492, "separation"},
       {"long", 5, "given-up"},
       {"long", 14, "given-up"},
-      {"long", 58, "given-up"},
-      {"long", 73, "given-up"},
-      {"long", 77, "given-up"},
+      {"long", 52, "given-up"},
   };
   return list;
 }

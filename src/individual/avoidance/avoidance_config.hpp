@@ -14,9 +14,17 @@ struct AvoidanceConfig {
   // gamma of the barrier condition dh/dt >= -gamma h (1/s). Kept at or below 1/(4 tau) for a velocity
   // response with time constant tau, so that the closing motion decays without overshoot.
   double barrier_gain = 1.4;
+  // How far ahead (s) the neighbour's credit judges the pair: the credit fades out over the margin inside
+  // the safety distance, with the distance taken this far ahead at the pair's measured closing speed. A
+  // pair that closes faster than its commands say (a command not yet flown) loses the credit before it
+  // reaches the safety distance. About the velocity loop's settling (1 / k_d = 0.17 s, plus the tilt).
+  double credit_lag = 0.2;
   // k_p / k_d of the position loop that turns a set-point into a commanded velocity,
   // v = v_sp + (k_p / k_d)(p_sp - p).
   double position_gain = 2.0;
+  // 1 / k_d of the same loop: a feed-forward acceleration a_sp adds a_sp / k_d to that velocity,
+  // v = v_sp + (k_p / k_d)(p_sp - p) + a_sp / k_d (the follower's curves and speed ramps).
+  double acceleration_gain = 1.0 / 6.0;
   double max_speed = 1.0;  // commanded speeds are capped here (m/s)
 
   // Layer 1, reciprocal passing. Distance between two references at their closest approach below which

@@ -34,7 +34,8 @@ struct Neighbourhood {
 
 // The velocity the position loop will command for a set-point: v = v_sp + (k_p / k_d)(p_sp - p).
 inline Vec3 commanded_velocity(const AvoidanceConfig& c, const VehicleState& state, const Setpoint& setpoint) {
-  return setpoint.velocity + c.position_gain * (setpoint.position - state.position);
+  return setpoint.velocity + c.position_gain * (setpoint.position - state.position) +
+         c.acceleration_gain * setpoint.acceleration;
 }
 
 }  // namespace ef::avoidance

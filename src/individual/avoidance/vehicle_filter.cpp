@@ -127,7 +127,9 @@ Change filter_setpoint(const AvoidanceConfig& c, std::size_t i, std::span<const 
   offset = shift.offset;
   const Vec3 desired_reference = original.position + shift.offset;
   const Vec3 desired_feed = reference_velocity + shift.rate;
-  const Vec3 wanted = desired_feed + c.position_gain * (desired_reference - state.position);
+  const Vec3 desired_acceleration = acceleration + shift.acceleration;
+  const Vec3 wanted = desired_feed + c.position_gain * (desired_reference - state.position) +
+                      c.acceleration_gain * desired_acceleration;
   Vec3 safe = barrier_velocity(c, i, list, fleet, wanted);
   if ((safe - wanted).norm() > kChanged) {
     // A barrier-modified command: position = the vehicle's, velocity = the safe one. Scaling towards zero
@@ -143,7 +145,7 @@ Change filter_setpoint(const AvoidanceConfig& c, std::size_t i, std::span<const 
     assert(desired_reference.allFinite() && desired_feed.allFinite() && shift.acceleration.allFinite());
     setpoint.position = desired_reference;
     setpoint.velocity = desired_feed;
-    setpoint.acceleration = acceleration + shift.acceleration;
+    setpoint.acceleration = desired_acceleration;
     return Change::shifted;
   }
   return Change::none;

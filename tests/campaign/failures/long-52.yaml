@@ -1,4 +1,4 @@
-# Campaign failure (size long, seed 52):
+# Regression scenario (size long, seed 52). Found breaking the separation, the bounds and the obstacles (the three lines below, all fixed); now an m = 4 event 0.3 m beside an obstacle box, whose UAVs stay stalled, is given up by the resolution (known: given-up).
 # separation: 186 sample pairs below 0.5 m; the closest: uav2 and uav12 at 0.4295 m, t = 64.90 s
 # bounds: 213 samples outside the domain [-3.3, 4.69]x[0, 4.7]; the first: uav11 at [-1.8232, -0.0014], t = 2.04 s; the farthest: uav11 at [1.2997, -0.4910], t = 63.22 s, 0.4910 m out
 # obstacle: 1327 samples inside an obstacle; the deepest: uav5 at [2.7659, 2.3107], t = 39.16 s, 0.4259 m inside the box [2.34, 1.88]-[4.22, 2.82]
