@@ -89,8 +89,11 @@ TEST(SafetyFilter, CommandsMeetTheBarrierConditionAndChangeNothingFarAway) {
         if (j == i) continue;
         const Vec3 d = states[i].position - states[j].position;
         nearest = std::min(nearest, d.norm());
-        // Nearest 16 only are constrained; with 12 vehicles that is all of them.
-        EXPECT_GE(d.normalized().dot(command), -0.5 * gamma * (d.norm() - safety) - 1e-6)
+        // Nearest 16 only are constrained; with 12 vehicles that is all of them. Every vehicle is at rest, so
+        // against a vehicle that wants to move every neighbour holds still: it answers for all of dh/dt.
+        const Vec3 wanted = original[i].velocity + config.position_gain * (original[i].position - states[i].position);
+        const double share = wanted.norm() > 0.05 ? 1.0 : 0.5;
+        EXPECT_GE(d.normalized().dot(command), -share * gamma * (d.norm() - safety) - 1e-6)
             << "trial " << trial << " vehicle " << i << " neighbour " << j;
       }
       // Beyond every interaction range the set-point passes unchanged.
@@ -173,9 +176,11 @@ TEST(SafetyFilter, DenseCrowdCommandsMeetTheBarrierConditionAgainstTheSixteenNea
       states.push_back(s);
       setpoints.push_back(sp);
     }
+    const auto original = setpoints;
     filter.filter(states, setpoints);
     for (std::size_t i = 0; i < states.size(); ++i) {
       const Vec3 command = setpoints[i].velocity + config.position_gain * (setpoints[i].position - states[i].position);
+      const double wanted = original[i].velocity.norm();
       std::vector<std::pair<double, std::size_t>> others;
       for (std::size_t j = 0; j < states.size(); ++j)
         if (j != i) others.emplace_back((states[j].position - states[i].position).squaredNorm(), j);
@@ -185,7 +190,10 @@ TEST(SafetyFilter, DenseCrowdCommandsMeetTheBarrierConditionAgainstTheSixteenNea
         const std::size_t j = others[k].second;
         const Vec3 d = states[i].position - states[j].position;
         const Vec3 n = d.normalized();
-        const double bound = -0.5 * gamma * (d.norm() - safety) + std::min(0.0, n.dot(states[j].velocity));
+        // A neighbour holding still (under 0.05 m/s, not stacked) leaves all of dh/dt to a vehicle that moves.
+        const bool holding = wanted > 0.05 && std::abs(n.z()) <= 0.3 && states[j].velocity.norm() < 0.05;
+        const double bound = holding ? -gamma * (d.norm() - safety) + n.dot(states[j].velocity)
+                                     : -0.5 * gamma * (d.norm() - safety) + std::min(0.0, n.dot(states[j].velocity));
         EXPECT_GE(n.dot(command), bound - 1e-6) << "trial " << trial << " vehicle " << i << " neighbour " << j;
       }
     }

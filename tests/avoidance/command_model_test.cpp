@@ -43,7 +43,8 @@ TEST(CommandModel, HasTheFlightStacksGains) {
 
 // Vehicle 0 hovers at its set-point, whose feed-forward acceleration (the follower starting along its
 // path) points at vehicle 1, just beyond the safety distance. The flight stack would turn 3 m/s^2 into
-// 0.5 m/s towards it: the barrier must see that motion and hold it to gamma h / 2.
+// 0.5 m/s towards it: the barrier must see that motion and hold it to gamma h (vehicle 1 holds still, so
+// vehicle 0 answers for all of the pair's condition).
 TEST(CommandModel, CountsTheFeedForwardAcceleration) {
   const AvoidanceConfig config = barrier_only();
   const double gamma = config.barrier_gain, h = 0.03;
@@ -56,7 +57,7 @@ TEST(CommandModel, CountsTheFeedForwardAcceleration) {
   sp[1].position = states[1].position;
   ASSERT_NEAR(commanded_velocity(config, states[0], sp[0]).x(), 3.0 * config.acceleration_gain, 1e-12);
   SafetyFilter(config).filter(states, sp);
-  EXPECT_NEAR(commanded_velocity(config, states[0], sp[0]).x(), 0.5 * gamma * h, 1e-9);
+  EXPECT_NEAR(commanded_velocity(config, states[0], sp[0]).x(), gamma * h, 1e-9);
   EXPECT_NEAR(sp[0].acceleration.norm(), 0.0, 1e-12);  // a velocity command: nothing hidden in it
 }
 

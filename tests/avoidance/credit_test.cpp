@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "individual/avoidance/neighbourhood.hpp"
@@ -100,6 +101,32 @@ TEST(BarrierCredit, IsWithdrawnWhileThePairClosesFasterThanTheCommandsSay) {
   }
 }
 
+// Against a neighbour that holds still (commanded and measured speed under 0.05 m/s), vehicle 0 answers for
+// all of dh/dt >= -gamma h: it may close at gamma h, not gamma h / 2. A neighbour that moves, or one stacked
+// above or below, keeps the shared condition.
+TEST(BarrierCredit, AHoldingNeighbourLeavesTheWholeConditionToTheMover) {
+  const AvoidanceConfig config = barrier_only();
+  const double gamma = config.barrier_gain, h = 0.2;
+  const auto closing = [&](const Vec3& measured, const Vec3& commanded, double dz = 0.0) {
+    Following f = following(config, h);
+    f.states[1].velocity = measured;
+    f.states[1].position.z() += dz;
+    f.wanted[1].velocity = measured;
+    std::vector<Setpoint> sp = f.wanted;
+    SafetyFilter(config).filter(f.states, sp, {}, {}, std::vector<Vec3>{Vec3::Zero(), commanded});
+    const Vec3 n = (f.states[1].position - f.states[0].position).normalized();
+    return n.dot(command_of(config, f.states, sp));  // vehicle 0's speed towards vehicle 1
+  };
+  EXPECT_NEAR(closing(Vec3::Zero(), Vec3::Zero()), gamma * h, 1e-9);
+  EXPECT_NEAR(closing(Vec3(0.0, 0.03, 0.0), Vec3(0.0, 0.0, 0.02)), gamma * h, 1e-9);  // drifting a little
+  // Commanded to move (sideways, so no credit) or still moving: the shared condition.
+  EXPECT_NEAR(closing(Vec3::Zero(), Vec3(0.0, 0.3, 0.0)), 0.5 * gamma * h, 1e-9);
+  EXPECT_NEAR(closing(Vec3(0.0, 0.3, 0.0), Vec3::Zero()), 0.5 * gamma * h, 1e-9);
+  // Stacked: vehicle 1 0.5 m lower, the pair's direction steeper than 0.3 in z: the shared condition.
+  const double dz = -0.5, d = std::hypot(config.safety_distance() + h, dz);
+  EXPECT_LE(closing(Vec3::Zero(), Vec3::Zero(), dz), 0.5 * gamma * (d - config.safety_distance()) + 1e-9);
+}
+
 // Vehicle 0 sinks back to its altitude onto vehicle 1, which is below it and to one side. The pair's
 // condition alone lets it keep sinking at 0.37 m/s by swerving sideways, a swerve the vehicle cannot fly
 // before it has tilted; the vertical share holds the descent to 0.3 m/s while it has not begun.
@@ -134,14 +161,15 @@ TEST(BarrierVerticalShare, HoldsAStackedDescentUntilTheSwerveIsFlown) {
   EXPECT_NEAR(descent(Vec3::Zero()), -0.3, 1e-9);
   // Already swerving away at 0.5 m/s: the measured motion pays for the descent, up to the plain answer.
   EXPECT_LT(descent(Vec3(-0.5, 0.0, 0.0)), -0.3 - 0.05);
-  // A pair side by side (not stacked) gets no vertical share: the plain projection.
+  // A pair side by side (not stacked) gets no vertical share: the plain projection (vehicle 1 holds still,
+  // so vehicle 0 answers for all of the condition).
   std::vector<VehicleState> level = states;
   level[1].position = Vec3(0.6, 0.0, 1.4);
   std::vector<Setpoint> sp = wanted;
   sp[0].velocity = Vec3(1.0, 0.0, 0.0);
   SafetyFilter(config).filter(level, sp);
   const double hl = 0.6 - config.safety_distance();
-  EXPECT_NEAR(commanded_velocity(config, level[0], sp[0]).x(), 0.5 * gamma * hl, 1e-9);
+  EXPECT_NEAR(commanded_velocity(config, level[0], sp[0]).x(), gamma * hl, 1e-9);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@ namespace {
 constexpr double kStacked = 0.3;
 // The vertical approach speed the vertical share always allows (m/s).
 constexpr double kSlowVertical = 0.3;
+// Below this speed (m/s), commanded and measured, a neighbour holds still (below).
+constexpr double kHold = 0.05;
 
 // True when v meets every half-space (to the projection's own tolerance).
 bool meets(const Vec3& v, std::span<const HalfSpace> constraints) {
@@ -93,7 +95,13 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
       const double closing = std::max(0.0, away.dot(vj - fleet.states[i].velocity));
       const double inside = std::clamp(1.0 + (h - c.credit_lag * closing) / c.margin, 0.0, 1.0);
       const double neighbour = std::min(0.0, away.dot(fleet.command(j))) * inside;
-      const double bound = alone ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
+      // A neighbour that holds still (commanded and measured speed under kHold: parked at its slot or its
+      // coverage target) does nothing of its half while i moves: i answers for all of dh/dt, as against a
+      // passive one, with j's measured motion. Not for stacked pairs, where the vertical share (below)
+      // lets i approach at its floor whatever the condition says.
+      const bool holding = !alone && desired_speed > kHold && std::abs(away.z()) <= kStacked &&
+                           fleet.command(j).squaredNorm() < kHold * kHold && vj.squaredNorm() < kHold * kHold;
+      const double bound = alone || holding ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
       if (bound < -2.0 * prune_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = fleet.ids[j];
       constraint_distance[count] = distance;

@@ -1,4 +1,4 @@
-# Campaign failure (size long, seed 7):
+# Regression scenario (size long, seed 7). Found breaking the separation, leaving the domain and entering obstacles (the lines below, fixed); now an m = 4 event in a corner (0.08 m and 0.03 m from the two walls), whose UAVs stay stalled, is given up by the resolution (known: given-up).
 # separation: 61 sample pairs below 0.5 m; the closest: uav8 and uav10 at 0.4785 m, t = 90.92 s
 # bounds: 4239 samples outside the domain [0, 4.4]x[0, 8]; the first: uav27 at [-0.0016, 0.7063], t = 1.86 s; the farthest: uav16 at [3.4334, 9.5372], t = 98.00 s, 1.5372 m out
 # obstacle: 1698 samples inside an obstacle; the deepest: uav27 at [2.3459, 4.0492], t = 48.60 s, 0.3459 m inside the box [2, 3.6]-[2.8, 4.4]
