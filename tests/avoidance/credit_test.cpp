@@ -161,6 +161,16 @@ TEST(BarrierVerticalShare, HoldsAStackedDescentUntilTheSwerveIsFlown) {
   EXPECT_NEAR(descent(Vec3::Zero()), -0.3, 1e-9);
   // Already swerving away at 0.5 m/s: the measured motion pays for the descent, up to the plain answer.
   EXPECT_LT(descent(Vec3(-0.5, 0.0, 0.0)), -0.3 - 0.05);
+  // Moving towards vehicle 1 horizontally: the slow approach fades out with the closing speed, gone at
+  // 0.1 m/s: no vertical approach then (no escape is asked either).
+  for (const double towards : {0.05, 0.1, 0.3}) {
+    const double horizontal = away.x() * towards;  // away.x() < 0: closing
+    const double exact = (-0.5 * gamma * h - horizontal) / away.z();
+    const double slow = 0.3 * std::clamp(1.0 + horizontal / 0.1, 0.0, 1.0);
+    EXPECT_NEAR(descent(Vec3(towards, 0.0, 0.0)), std::min(-slow, exact) < plain.z() ? plain.z() : std::min(-slow, exact),
+                1e-9) << towards << " m/s towards";
+  }
+  EXPECT_NEAR(descent(Vec3(0.3, 0.0, 0.0)), 0.0, 1e-9);  // held level
   // A pair side by side (not stacked) gets no vertical share: the plain projection (vehicle 1 holds still,
   // so vehicle 0 answers for all of the condition).
   std::vector<VehicleState> level = states;

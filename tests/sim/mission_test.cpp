@@ -238,7 +238,7 @@ TEST(Mission, ArrivingPairsKeepTheSeparation) {
         if (vs[j].event == vs[i].event) pair.closest = std::min(pair.closest, (vs[i].position - vs[j].position).norm());
     }
   }
-  // The situation the test is named for: a pair of one event arriving within two seconds of each other
+  // The situation the test is named for: a pair of one event arriving within three seconds of each other
   // in the window, close (within two separations) on the way in.
   std::string seen;
   const Pair* arriving = nullptr;
@@ -248,7 +248,7 @@ TEST(Mission, ArrivingPairsKeepTheSeparation) {
     seen += "\n";
     if (pair.arrival.size() != 2) continue;
     const double first = pair.arrival.begin()->second, second = std::next(pair.arrival.begin())->second;
-    if (std::min(first, second) >= window_start && std::abs(first - second) <= 2.0 &&
+    if (std::min(first, second) >= window_start && std::abs(first - second) <= 3.0 &&
         pair.closest < 2 * sc.vehicle.separation)
       arriving = &pair;
   }

@@ -17,6 +17,8 @@ namespace {
 constexpr double kStacked = 0.3;
 // The vertical approach speed the vertical share always allows (m/s).
 constexpr double kSlowVertical = 0.3;
+// The measured horizontal closing speed (m/s) at which the vertical share's slow approach is gone (below).
+constexpr double kClosingHorizontal = 0.1;
 // Below this speed (m/s), commanded and measured, a neighbour holds still (below).
 constexpr double kHold = 0.05;
 
@@ -118,10 +120,14 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
         constraint_distance[count] = distance;
         vertical_share[count] = 1;
         // Never stricter than a slow vertical approach (kSlowVertical): it stops a fast one, never asks for a
-        // vertical escape from a horizontal approach, and leaves the final metres into a slot to the pair's
-        // condition (a slow approach lags little).
+        // vertical escape, and leaves the final metres into a slot to the pair's condition (a slow approach
+        // lags little). While i's measured horizontal motion closes in, that allowance fades out (gone at
+        // kClosingHorizontal): no vertical approach at all then, since the horizontal motion cannot be
+        // undone before the tilt (a climb that had met the condition must not turn into a descent).
+        const double slow =
+            kSlowVertical * std::clamp(1.0 - std::max(0.0, -horizontal) / kClosingHorizontal, 0.0, 1.0);
         constraints[count++] = {Vec3(0.0, 0.0, away.z() > 0.0 ? 1.0 : -1.0),
-                                std::min(-kSlowVertical, (bound - horizontal) / std::abs(away.z()))};
+                                std::min(-slow, (bound - horizontal) / std::abs(away.z()))};
       }
       // Right-hand rule: how strongly j blocks the way ahead (1 at the safety distance, straight ahead;
       // 0 beyond right_hand_range or when not closing in). Branch-free: it runs for every constraint.
