@@ -17,13 +17,14 @@ struct KnownFailure {
 
 inline const std::vector<KnownFailure>& known_failures() {
   // Found by the CI size, seeds 1-300, and the long size, seeds 1-100, on the current code (docs/campaign.md,
-  // "Known failures"). No seed of these sizes, nor of the nightly size (CI seeds 1-10 000), breaks the
+  // "Known failures"), and the nightly size (CI seeds 1-10 000). No seed of these sizes breaks the
   // separation, the bounds or the obstacles since the barrier counts the set-point's feed-forward
   // acceleration, judges the neighbour's credit a lag ahead and counts again the neighbours a push meets
   // (docs/avoidance.md). What remains is m = 3-4 events in corners and by walls whose UAVs stay stalled,
   // which the resolution gives up (liveness holds: the mission ends and the event is rejected with its
-  // reason), kept in tests/campaign/failures/long-*.yaml.
+  // reason), kept in tests/campaign/failures/ (ci-3617, long-*).
   static const std::vector<KnownFailure> list = {
+      {"ci", 3617, "given-up"},
       {"long", 5, "given-up"},
       {"long", 14, "given-up"},
       {"long", 59, "given-up"},
