@@ -20,17 +20,13 @@ inline const std::vector<KnownFailure>& known_failures() {
   // "Known failures"), and the nightly size (CI seeds 1-10 000). No seed of these sizes breaks the
   // separation, the bounds or the obstacles since the barrier counts the set-point's feed-forward
   // acceleration, judges the neighbour's credit a lag ahead and counts again the neighbours a push meets
-  // (docs/avoidance.md). What remains is m = 3-4 events in corners and by walls whose UAVs stay stalled,
+  // (docs/avoidance.md). What remains is events by walls and obstacles whose UAVs stay stalled,
   // which the resolution gives up (liveness holds: the mission ends and the event is rejected with its
-  // reason), kept in tests/campaign/failures/ (ci-3617, long-*).
+  // reason), kept in tests/campaign/failures/ (ci-4127, long-5, long-76; the others there no longer give an event up).
   static const std::vector<KnownFailure> list = {
-      {"ci", 3617, "given-up"},
+      {"ci", 4127, "given-up"},
       {"long", 5, "given-up"},
-      {"long", 14, "given-up"},
-      {"long", 59, "given-up"},
-      {"long", 73, "given-up"},
       {"long", 76, "given-up"},
-      {"long", 89, "given-up"},
   };
   return list;
 }

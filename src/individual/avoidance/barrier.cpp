@@ -194,7 +194,11 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
   // climbs or descends, by id order against the neighbours that hold it (the lower id climbs), so that a
   // symmetric crowd, where every horizontal way is shut, passes over and under itself.
   const double wanted_speed2 = desired.squaredNorm();
-  if (c.unblock_climb_speed > 0.0 && wanted_speed2 > 1e-4) {
+  // Not while the reference holds still (the follower has brought it to the end of the path: the final
+  // approach into a slot or a target), where a vehicle held short by parked neighbours would climb away
+  // from its goal.
+  const bool settling = fleet.references[i].velocity.squaredNorm() < kHold * kHold;
+  if (c.unblock_climb_speed > 0.0 && wanted_speed2 > 1e-4 && !settling) {
     const double progress = safe.dot(desired) / wanted_speed2;
     if (progress < 0.5) {
       double order = 0.0;

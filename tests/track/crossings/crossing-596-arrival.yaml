@@ -1,5 +1,5 @@
 # Random crossing, seed 596, N = 8, square 5.657 m (tests/track/crossing_generator.hpp)
-# arrival: 1 of 8 late: uav6 at 8.689 s (3x 8.521 s); first found at 8.527 s
+# arrival: 1 of 8 late: uav6 at 8.728 s (3x 8.521 s); first found at 8.527 s
 version: 1
 name: crossing-seed-596
 domain:
