@@ -29,6 +29,10 @@ struct Setpoint {
   Vec3 velocity = Vec3::Zero();
   Vec3 acceleration = Vec3::Zero();  // feed-forward, may be zero
   double yaw = 0.0;
+  // Set by the safety filter where it replaces the set-point by a velocity command (position = the
+  // vehicle's own): the position loop flies that velocity alone, its horizontal integrators reset, since
+  // there is no position reference for them to trim (docs/avoidance.md, "The position integrators").
+  bool velocity_command = false;
 };
 
 // A goal sent by the Group System to one vehicle's Individual System.

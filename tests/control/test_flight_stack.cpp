@@ -35,6 +35,30 @@ TEST(Pid, ConditionalIntegrationHoldsOnlyTowardsTheSaturatedSide) {
   EXPECT_NEAR(clamped.integral_term(), 0.5, 1e-12);
 }
 
+// A safety filter's velocity command (position = the vehicle's own, velocity_command set) is flown by the
+// velocity loop alone. Wind the horizontal integrator up first: a reference moving at 0.15 m/s with no
+// velocity feed-forward leaves a steady 0.075 m lag (inside the integration band), which the integrator
+// takes over. Then command a stop: with the flag the vehicle stops; without it (the same set-points), the
+// wound-up integrator's bias, up to integral_limit / kd, keeps it moving.
+double speed_after_stop(bool flag) {
+  FlightStack fs(vehicle::crazyflie2());
+  fs.reset_hover(Vec3(0.0, 0.0, 1.0));
+  for (int k = 0; k < 15000; ++k) fs.step(hold(Vec3(0.15 * 0.001 * k, 0.0, 1.0)));
+  EXPECT_GT(fs.state().velocity.x(), 0.14);
+  for (int k = 0; k < 2000; ++k) {
+    Setpoint sp;
+    sp.position = fs.state().position;
+    sp.velocity_command = flag;
+    fs.step(sp);
+  }
+  return fs.state().velocity.norm();
+}
+
+TEST(FlightStack, AVelocityCommandIsFlownWithoutThePositionIntegrators) {
+  EXPECT_LT(speed_after_stop(true), 0.01);
+  EXPECT_GT(speed_after_stop(false), 0.05);  // the bias the flag removes
+}
+
 TEST(FlightStack, ClosedLoopHoverHoldsPositionAndHoverRotorSpeed) {
   const auto p = vehicle::crazyflie2();
   FlightStack fs(p);

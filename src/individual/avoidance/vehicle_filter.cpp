@@ -139,6 +139,7 @@ Change filter_setpoint(const AvoidanceConfig& c, std::size_t i, std::span<const 
     setpoint.position = state.position;
     setpoint.velocity = safe;
     setpoint.acceleration = Vec3::Zero();
+    setpoint.velocity_command = true;
     return Change::constrained;
   }
   if (scale < 1.0 || shift.offset.squaredNorm() > 0.0) {

@@ -29,6 +29,12 @@ void PositionController::reset() {
 AttitudeTarget PositionController::update(const Setpoint& sp, const Vec3& position, const Vec3& velocity,
                                           const Eigen::Matrix3d& attitude, double dt, bool thrust_saturated_high,
                                           bool thrust_saturated_low) {
+  if (sp.velocity_command) {
+    // A safety filter's velocity command: the horizontal integrators' trim of an earlier position error
+    // would add up to integral_limit / kd of velocity that the filter does not see.
+    x_.reset();
+    y_.reset();
+  }
   const Vec3 e_p = sp.position - position;
   const Vec3 e_v = sp.velocity - velocity;
   // PID on position, the D term on the velocity error (the follower supplies the velocity set-point),
