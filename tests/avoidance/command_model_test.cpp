@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "barrier_only.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/control/flight_stack.hpp"
@@ -13,13 +14,7 @@
 namespace ef::avoidance {
 namespace {
 
-AvoidanceConfig barrier_only() {
-  AvoidanceConfig config;
-  config.pass_distance = 0.0;
-  config.right_hand_angle = 0.0;
-  config.unblock_climb_speed = 0.0;
-  return config;
-}
+using testing::barrier_only;
 
 // The position loop is a = a_sp + k_p (p_sp - p) + k_d (v_sp - v): it steers the velocity towards
 // v_sp + (k_p / k_d)(p_sp - p) + a_sp / k_d. The model's gains are the flight stack's.

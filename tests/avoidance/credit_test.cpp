@@ -6,20 +6,14 @@
 #include <cmath>
 #include <vector>
 
+#include "barrier_only.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
 #include "individual/avoidance/safety_filter.hpp"
 
 namespace ef::avoidance {
 namespace {
 
-// Layer 2 alone, without its deadlock breakers: the pair's condition is then the only thing that acts.
-AvoidanceConfig barrier_only() {
-  AvoidanceConfig config;
-  config.pass_distance = 0.0;
-  config.right_hand_angle = 0.0;
-  config.unblock_climb_speed = 0.0;
-  return config;
-}
+using testing::barrier_only;
 
 // The velocity vehicle 0's position loop will command after the filter.
 Vec3 command_of(const AvoidanceConfig& c, const std::vector<VehicleState>& states, const std::vector<Setpoint>& sp) {
