@@ -1,0 +1,1 @@
+ef_bench(geodesic ef_coverage ef_core)

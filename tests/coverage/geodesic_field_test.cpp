@@ -1,0 +1,416 @@
+// The geodesic propagation against an exact reference written here (Dijkstra on the visibility graph of
+// every blocked square's corners, segment tests by clipping), plus closed forms: Euclidean without
+// obstacles, the corner rule, walled-off pockets, and the gradient by finite differences.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/rng.hpp"
+#include "group/coverage/geodesic_field.hpp"
+
+using namespace ef;
+using namespace ef::coverage;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Per-cell relative error allowed against the exact distance. Measured: below 1 % on these 60 maps and
+// 2.3 % at worst on 400 (docs/coverage.md); the coverage cost, a sum over cells, stays within 0.07 %.
+constexpr double kBound = 0.03;
+
+struct Pt {
+  double u, v;  // cell units: cell (i, j) is [i, i+1] x [j, j+1]
+};
+
+// The exact geodesic distance by brute force, independent of the module's method.
+class Reference {
+ public:
+  explicit Reference(const Grid& grid)
+      : g_(grid), nx_(grid.cells()[0]), ny_(grid.cells()[1]), hx_(grid.cell_size(0)), hy_(grid.cell_size(1)) {
+    // Nodes: every corner of every blocked square (convex or not; the sight test sorts them out), except
+    // where two blocked squares touch only at that corner: a path may not pass there.
+    std::vector<char> seen(static_cast<std::size_t>((nx_ + 1) * (ny_ + 1)), 0);
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i)
+        if (blocked(i, j))
+          for (int l = j; l <= j + 1; ++l)
+            for (int k = i; k <= i + 1; ++k)
+              if (!seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] && !pinch(k, l)) {
+                seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] = 1;
+                corners_.push_back({static_cast<double>(k), static_cast<double>(l)});
+              }
+    const std::size_t nc = corners_.size();
+    corner_sight_.assign(nc * nc, 0);
+    for (std::size_t a = 0; a < nc; ++a)
+      for (std::size_t b = a + 1; b < nc; ++b)
+        corner_sight_[a * nc + b] = corner_sight_[b * nc + a] = sight(corners_[a], corners_[b]);
+    cell_sight_.assign(grid.size() * nc, 0);
+    for (std::size_t c = 0; c < grid.size(); ++c)
+      if (!grid.blocked(c))
+        for (std::size_t a = 0; a < nc; ++a) cell_sight_[c * nc + a] = sight(centre(c), corners_[a]);
+  }
+
+  Pt to_cells(const Vec3& p) const { return {(p.x() - g_.lo()[0]) / hx_, (p.y() - g_.lo()[1]) / hy_}; }
+  Pt centre(std::size_t c) const {
+    return {static_cast<double>(c % static_cast<std::size_t>(nx_)) + 0.5, static_cast<double>(c / static_cast<std::size_t>(nx_)) + 0.5};
+  }
+  double metric(Pt a, Pt b) const { return std::hypot((a.u - b.u) * hx_, (a.v - b.v) * hy_); }
+
+  // Distance from p to every cell centre (+inf on blocked and unreachable cells).
+  std::vector<double> field(const Vec3& source) const {
+    const Pt p = to_cells(source);
+    const std::size_t nc = corners_.size();
+    std::vector<double> dist(nc, kInf);
+    std::vector<char> done(nc, 0);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    for (std::size_t a = 0; a < nc; ++a)
+      if (sight(p, corners_[a])) {
+        dist[a] = metric(p, corners_[a]);
+        heap.push({dist[a], a});
+      }
+    while (!heap.empty()) {
+      const auto [d, a] = heap.top();
+      heap.pop();
+      if (done[a]) continue;
+      done[a] = 1;
+      for (std::size_t b = 0; b < nc; ++b)
+        if (!done[b] && corner_sight_[a * nc + b]) {
+          const double db = d + metric(corners_[a], corners_[b]);
+          if (db < dist[b]) {
+            dist[b] = db;
+            heap.push({db, b});
+          }
+        }
+    }
+    std::vector<double> out(g_.size(), kInf);
+    for (std::size_t c = 0; c < g_.size(); ++c) {
+      if (g_.blocked(c)) continue;
+      if (sight(p, centre(c))) out[c] = metric(p, centre(c));
+      for (std::size_t a = 0; a < nc; ++a)
+        if (cell_sight_[c * nc + a]) out[c] = std::min(out[c], dist[a] + metric(corners_[a], centre(c)));
+    }
+    return out;
+  }
+
+  // Whether the straight segment a-b is a feasible path: it enters no blocked square's interior, runs
+  // along no side that two blocked squares share, and passes no vertex at which two blocked squares
+  // touch diagonally. Outside the grid counts as blocked (the boundary is a wall).
+  bool sight(Pt a, Pt b) const {
+    const double du = b.u - a.u, dv = b.v - a.v;
+    const int i0 = static_cast<int>(std::floor(std::min(a.u, b.u))) - 1, i1 = static_cast<int>(std::floor(std::max(a.u, b.u))) + 1;
+    const int j0 = static_cast<int>(std::floor(std::min(a.v, b.v))) - 1, j1 = static_cast<int>(std::floor(std::max(a.v, b.v))) + 1;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (blocked(i, j) && enters_open_square(a, du, dv, i, j)) return false;
+    const double eps = 1e-12;
+    if (du == 0.0 && a.u == std::floor(a.u)) {  // along a vertical grid line
+      const int k = static_cast<int>(a.u);
+      for (int j = j0; j <= j1; ++j) {
+        const double overlap = std::min<double>(j + 1, std::max(a.v, b.v)) - std::max<double>(j, std::min(a.v, b.v));
+        if (overlap > eps && blocked(k - 1, j) && blocked(k, j)) return false;
+      }
+    }
+    if (dv == 0.0 && a.v == std::floor(a.v)) {
+      const int l = static_cast<int>(a.v);
+      for (int i = i0; i <= i1; ++i) {
+        const double overlap = std::min<double>(i + 1, std::max(a.u, b.u)) - std::max<double>(i, std::min(a.u, b.u));
+        if (overlap > eps && blocked(i, l - 1) && blocked(i, l)) return false;
+      }
+    }
+    // Vertices strictly inside the segment.
+    for (int k = i0; k <= i1 + 1; ++k)
+      for (int l = j0; l <= j1 + 1; ++l) {
+        const double cross = (k - a.u) * dv - (l - a.v) * du;
+        if (std::abs(cross) > 1e-9 * (std::abs(du) + std::abs(dv))) continue;
+        const double t = ((k - a.u) * du + (l - a.v) * dv) / (du * du + dv * dv);
+        if (t <= eps || t >= 1.0 - eps) continue;
+        if (pinch(k, l)) return false;
+      }
+    return true;
+  }
+
+  // Vertex (k, l) is a corner at which two blocked squares touch diagonally.
+  bool pinch(int k, int l) const {
+    return (blocked(k - 1, l - 1) && blocked(k, l)) || (blocked(k, l - 1) && blocked(k - 1, l));
+  }
+  bool blocked(int i, int j) const {
+    return i < 0 || j < 0 || i >= nx_ || j >= ny_ || g_.blocked(g_.index(i, j));
+  }
+
+ private:
+  // Liang-Barsky clip of a + t(du, dv), t in [0, 1], to the closed square; a clipped piece of positive
+  // length whose midpoint is strictly inside means the segment crosses the open square (a chord of a
+  // convex set lies on one side or crosses the interior).
+  static bool enters_open_square(Pt a, double du, double dv, int i, int j) {
+    double t0 = 0.0, t1 = 1.0;
+    auto clip = [&](double p, double q) {
+      if (p == 0.0) return q >= 0.0;
+      const double t = q / p;
+      if (p < 0.0) t0 = std::max(t0, t);
+      else t1 = std::min(t1, t);
+      return t0 <= t1;
+    };
+    if (!clip(-du, a.u - i) || !clip(du, i + 1 - a.u) || !clip(-dv, a.v - j) || !clip(dv, j + 1 - a.v)) return false;
+    if (t1 - t0 <= 1e-12) return false;
+    const double tm = 0.5 * (t0 + t1), mu = a.u + tm * du, mv = a.v + tm * dv, e = 1e-12;
+    return mu > i + e && mu < i + 1 - e && mv > j + e && mv < j + 1 - e;
+  }
+
+  const Grid& g_;
+  int nx_, ny_;
+  double hx_, hy_;
+  std::vector<Pt> corners_;
+  std::vector<char> corner_sight_, cell_sight_;
+};
+
+Grid random_map(Rng& rng, bool square_cells) {
+  const int nx = 12 + static_cast<int>(rng.below(19)), ny = square_cells ? nx : 12 + static_cast<int>(rng.below(19));
+  const double width = rng.uniform(2.0, 6.0);
+  const double height = square_cells ? width * ny / nx : rng.uniform(2.0, 6.0);
+  Grid grid(2, {0, 0, 0}, {width, height, 0}, {nx, ny, 1});
+  auto block = [&](int i, int j) {
+    if (i >= 0 && j >= 0 && i < nx && j < ny) grid.set_blocked(grid.index(i, j), true);
+  };
+  const int boxes = static_cast<int>(rng.below(5));
+  for (int b = 0; b < boxes; ++b) {
+    const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(nx))), j = static_cast<int>(rng.below(static_cast<std::uint64_t>(ny)));
+    const int w = 1 + static_cast<int>(rng.below(6)), h = 1 + static_cast<int>(rng.below(6));
+    for (int y = j; y < j + h; ++y)
+      for (int x = i; x < i + w; ++x) block(x, y);
+  }
+  const int singles = static_cast<int>(rng.below(static_cast<std::uint64_t>(nx * ny / 12 + 1)));
+  for (int s = 0; s < singles; ++s)
+    block(static_cast<int>(rng.below(static_cast<std::uint64_t>(nx))), static_cast<int>(rng.below(static_cast<std::uint64_t>(ny))));
+  const int pairs = static_cast<int>(rng.below(6));  // squares touching only at a corner
+  for (int s = 0; s < pairs; ++s) {
+    const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(nx))), j = static_cast<int>(rng.below(static_cast<std::uint64_t>(ny)));
+    block(i, j);
+    rng.below(2) ? block(i + 1, j + 1) : block(i + 1, j - 1);
+  }
+  return grid;
+}
+
+// A uniformly drawn point in a free cell (inside the cell, so never on a blocked square).
+Vec3 random_free_point(const Grid& grid, Rng& rng) {
+  for (;;) {
+    const Vec3 p(rng.uniform(grid.lo()[0], grid.hi()[0]), rng.uniform(grid.lo()[1], grid.hi()[1]), 0.0);
+    const auto c = grid.cell_of(p);
+    if (c && !grid.blocked(grid.index((*c)[0], (*c)[1]))) return p;
+  }
+}
+
+Grid open_grid(int nx, int ny, double width, double height) { return Grid(2, {0, 0, 0}, {width, height, 0}, {nx, ny, 1}); }
+
+}  // namespace
+
+TEST(GeodesicField, MatchesExactVisibilityGraphOnRandomMaps) {
+  const int maps = 60;
+  double worst = 0.0, worst_cost = 0.0;
+  std::size_t compared = 0;
+  for (int map = 0; map < maps; ++map) {
+    const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(map);
+    std::string trace = "map seed ";
+    trace += std::to_string(seed);
+    SCOPED_TRACE(trace);
+    Rng rng(seed);
+    const Grid grid = random_map(rng, map % 4 != 3);
+    if (grid.free_count() < 10) continue;
+    const int n = 1 + static_cast<int>(rng.below(6)), per_cell = 1 + static_cast<int>(rng.below(3));
+    std::vector<Vec3> sources;
+    for (int i = 0; i < n; ++i) sources.push_back(random_free_point(grid, rng));
+
+    const Reference ref(grid);
+    std::vector<std::vector<double>> exact;
+    for (const Vec3& p : sources) exact.push_back(ref.field(p));
+    const GeodesicLabels labels = geodesic_nearest(grid, sources, per_cell);
+
+    double cost = 0.0, cost_exact = 0.0;
+    for (std::size_t c = 0; c < grid.size(); ++c) {
+      // The exact M nearest: sort the sources by (exact distance, index).
+      std::vector<std::pair<double, int>> ranked;
+      for (int i = 0; i < n; ++i)
+        if (exact[static_cast<std::size_t>(i)][c] < kInf) ranked.emplace_back(exact[static_cast<std::size_t>(i)][c], i);
+      std::sort(ranked.begin(), ranked.end());
+      const auto got = labels.at(c);
+      for (int k = 0; k < per_cell; ++k) {
+        const GeodesicLabel& label = got[static_cast<std::size_t>(k)];
+        if (static_cast<std::size_t>(k) >= ranked.size()) {
+          EXPECT_EQ(label.source, -1) << "cell " << c << " rank " << k << ": no source reaches it";
+          EXPECT_EQ(label.distance, kInf);
+          continue;
+        }
+        ASSERT_GE(label.source, 0) << "cell " << c << " rank " << k << " has no label";
+        const double truth = exact[static_cast<std::size_t>(label.source)][c];
+        ASSERT_LT(truth, kInf) << "cell " << c;
+        // Every label is the length of a real path: never below the exact distance.
+        EXPECT_GE(label.distance, truth * (1.0 - 1e-12)) << "cell " << c << " source " << label.source;
+        const double rel = truth > 0.0 ? (label.distance - truth) / truth : 0.0;
+        worst = std::max(worst, rel);
+        EXPECT_LE(rel, kBound) << "cell " << c << " source " << label.source;
+        ++compared;
+        // The M-best order: the exact rank-k source, unless its distance ties within the bound.
+        const auto [d_exact, i_exact] = ranked[static_cast<std::size_t>(k)];
+        if (label.source != i_exact) {
+          EXPECT_LE(std::abs(truth - d_exact), kBound * d_exact + 1e-12)
+              << "cell " << c << " rank " << k << ": source " << label.source << " instead of " << i_exact;
+        }
+        const double w = 1.0 + static_cast<double>(c % 7);
+        cost += w * label.distance * label.distance;
+        cost_exact += w * d_exact * d_exact;
+      }
+    }
+    if (cost_exact > 0.0) worst_cost = std::max(worst_cost, std::abs(cost - cost_exact) / cost_exact);
+  }
+  EXPECT_LE(worst_cost, 0.005);  // the spec's requirement on the coverage cost
+  std::printf("geodesic vs exact: %zu labels on %d maps, max relative distance error %.3g, max relative cost error %.3g\n",
+              compared, maps, worst, worst_cost);
+}
+
+TEST(GeodesicField, EqualsEuclideanWithoutObstacles) {
+  Rng rng(17);
+  for (int rep = 0; rep < 4; ++rep) {
+    const Grid grid = open_grid(20 + 13 * rep, 17 + 9 * rep, 3.0 + rep, 2.0 + 0.5 * rep);
+    std::vector<Vec3> sources;
+    for (int i = 0; i < 6; ++i) sources.push_back(random_free_point(grid, rng));
+    sources.push_back(grid.centre(grid.index(3, 4)));  // exactly on a centre and on a grid line
+    sources.push_back(Vec3(grid.lo()[0] + 5 * grid.cell_size(0), grid.centre(0).y(), 0.0));
+    const int per_cell = 3;
+    const GeodesicLabels labels = geodesic_nearest(grid, sources, per_cell);
+    for (std::size_t c = 0; c < grid.size(); ++c) {
+      std::vector<std::pair<double, int>> ranked;
+      for (std::size_t i = 0; i < sources.size(); ++i) ranked.emplace_back((sources[i] - grid.centre(c)).norm(), static_cast<int>(i));
+      std::sort(ranked.begin(), ranked.end());
+      for (int k = 0; k < per_cell; ++k) {
+        const GeodesicLabel& label = labels.at(c)[static_cast<std::size_t>(k)];
+        ASSERT_GE(label.source, 0);
+        EXPECT_NEAR(label.distance, ranked[static_cast<std::size_t>(k)].first, 1e-12 * (1.0 + ranked[static_cast<std::size_t>(k)].first))
+            << "cell " << c << " rank " << k;
+        const Vec3 expect = (sources[static_cast<std::size_t>(label.source)] - grid.centre(c)).normalized();
+        EXPECT_LE((labels.gradient(c, label) - expect).norm(), 1e-12) << "cell " << c;
+      }
+    }
+  }
+}
+
+// A diagonal chain of squares that touch only at their corners splits the square domain in two.
+TEST(GeodesicField, CannotPassBetweenSquaresTouchingAtACorner) {
+  const int cells = 16;
+  Grid grid = open_grid(cells, cells, 4.0, 4.0);
+  for (int k = 0; k < cells; ++k) grid.set_blocked(grid.index(k, k), true);
+  const Vec3 source = grid.centre(grid.index(12, 3));
+  const GeodesicField field = geodesic_field(grid, source);
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
+      const std::size_t c = grid.index(i, j);
+      if (i > j) {
+        EXPECT_LT(field.distance[c], kInf) << i << "," << j;
+      } else {
+        EXPECT_EQ(field.distance[c], kInf) << i << "," << j;
+      }
+    }
+  // A wall (row 5) with a real gap at column 8 and, at column 4, a notch whose squares (3,5)-(4,4) and
+  // (4,4)-(5,5) touch only at corners: paths from below must go round through the gap.
+  Grid wall = open_grid(10, 10, 1.0, 1.0);
+  for (int i = 0; i < 10; ++i)
+    if (i != 8 && i != 4) wall.set_blocked(wall.index(i, 5), true);
+  wall.set_blocked(wall.index(4, 4), true);
+  const Reference ref(wall);
+  const Vec3 below(0.45, 0.2, 0.0);
+  const auto exact = ref.field(below);
+  const GeodesicField through = geodesic_field(wall, below);
+  for (std::size_t c = 0; c < wall.size(); ++c) {
+    if (exact[c] == kInf) {
+      EXPECT_EQ(through.distance[c], kInf) << c;
+    } else {
+      EXPECT_GE(through.distance[c], exact[c] * (1 - 1e-12)) << c;
+      EXPECT_LE(through.distance[c], exact[c] * (1 + kBound)) << c;
+    }
+  }
+}
+
+TEST(GeodesicField, WalledOffPocketIsUnreachableAndUnlabelled) {
+  Grid grid = open_grid(20, 20, 2.0, 2.0);
+  for (int k = 5; k <= 12; ++k) {  // a closed ring of squares from (5,5) to (12,12)
+    grid.set_blocked(grid.index(k, 5), true);
+    grid.set_blocked(grid.index(k, 12), true);
+    grid.set_blocked(grid.index(5, k), true);
+    grid.set_blocked(grid.index(12, k), true);
+  }
+  const std::vector<Vec3> sources = {Vec3(0.1, 0.1, 0), Vec3(1.9, 0.3, 0), Vec3(0.3, 1.8, 0)};
+  const GeodesicLabels labels = geodesic_nearest(grid, sources, 2);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const std::size_t c = grid.index(i, j);
+      const bool inside = i > 5 && i < 12 && j > 5 && j < 12;
+      for (const GeodesicLabel& label : labels.at(c)) {
+        if (inside || grid.blocked(c)) {
+          EXPECT_EQ(label.source, -1) << i << "," << j;
+          EXPECT_EQ(label.distance, kInf) << i << "," << j;
+        } else {
+          EXPECT_GE(label.source, 0) << i << "," << j;
+        }
+      }
+    }
+  // The same pocket seen from a source inside it: everything outside is unreachable.
+  const GeodesicField field = geodesic_field(grid, Vec3(0.85, 0.85, 0));
+  for (std::size_t c = 0; c < grid.size(); ++c) {
+    const auto [i, j, k] = grid.coords(c);
+    const bool inside = i > 5 && i < 12 && j > 5 && j < 12;
+    EXPECT_EQ(field.distance[c] < kInf, inside) << i << "," << j;
+  }
+}
+
+// d distance / d p is the unit vector along the first leg; check it by central differences of the
+// single-source field where the first leg does not switch within the step.
+TEST(GeodesicField, GradientMatchesCentralFiniteDifferences) {
+  Rng rng(23);
+  std::size_t checked = 0;
+  for (int map = 0; map < 12; ++map) {
+    std::string trace = "map ";
+    trace += std::to_string(map);
+    SCOPED_TRACE(trace);
+    const Grid grid = random_map(rng, map % 3 != 2);
+    if (grid.free_count() < 10) continue;
+    const Vec3 p = random_free_point(grid, rng);
+    const GeodesicLabels at_p = geodesic_nearest(grid, {p}, 1);
+    const double step = 1e-6 * grid.cell_size(0);
+    for (int axis = 0; axis < 2; ++axis) {
+      Vec3 plus = p, minus = p;
+      plus[axis] += step;
+      minus[axis] -= step;
+      const GeodesicLabels lp = geodesic_nearest(grid, {plus}, 1), lm = geodesic_nearest(grid, {minus}, 1);
+      for (std::size_t c = 0; c < grid.size(); ++c) {
+        const GeodesicLabel &a = at_p.at(c)[0], &b = lp.at(c)[0], &e = lm.at(c)[0];
+        if (a.source < 0) continue;
+        if ((lp.first_point(c, b) - at_p.first_point(c, a)).norm() > 0 || (lm.first_point(c, e) - at_p.first_point(c, a)).norm() > 0)
+          continue;  // the first leg switches here
+        const double fd = (b.distance - e.distance) / (2 * step);
+        EXPECT_NEAR(at_p.gradient(c, a)[axis], fd, 1e-5) << "cell " << c << " axis " << axis;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
+TEST(GeodesicField, RejectsWhatItCannotAnswer) {
+  const Grid line(1, {0, 0, 0}, {1, 0, 0}, {10, 1, 1});
+  EXPECT_THROW(geodesic_nearest(line, {Vec3(0.5, 0, 0)}, 1), std::invalid_argument);
+  const Grid cube(3, {0, 0, 0}, {1, 1, 1}, {4, 4, 4});
+  EXPECT_THROW(geodesic_nearest(cube, {Vec3(0.5, 0.5, 0.5)}, 1), std::invalid_argument);
+  Grid grid = open_grid(4, 4, 1.0, 1.0);
+  grid.set_blocked(grid.index(1, 1), true);
+  EXPECT_THROW(geodesic_nearest(grid, {Vec3(0.3, 0.3, 0)}, 1), std::invalid_argument);   // inside a blocked square
+  EXPECT_THROW(geodesic_nearest(grid, {Vec3(1.5, 0.3, 0)}, 1), std::invalid_argument);   // outside the domain
+  EXPECT_THROW(geodesic_nearest(grid, {Vec3(0.1, 0.1, 0)}, 0), std::invalid_argument);   // no labels asked
+  EXPECT_NO_THROW(geodesic_nearest(grid, {Vec3(0.25, 0.4, 0)}, 1));                       // on its side: free
+}
