@@ -71,7 +71,8 @@ FoxgloveTick FoxgloveBroadcast::begin_tick(const Frame& frame, const Scenario& s
 void FoxgloveTick::send(FoxgloveClient& client, Outbox& out) {
   const auto& channels = broadcast_.channels_;
   const std::uint64_t stamp = foxglove_time_ns(frame_.time);
-  for (const auto& [sub, channel_id] : client.subscriptions) {
+  for (const auto& [sub, id] : client.subscriptions) {
+    const std::uint32_t channel_id = id;  // a structured binding cannot be captured before clang 16
     const auto channel = std::find_if(channels.begin(), channels.end(), [&](const auto& c) { return c.id == channel_id; });
     if (channel == channels.end()) continue;
     switch (channel->kind) {

@@ -310,7 +310,8 @@ HttpReply Station::post_control(const HttpRequest& request) {
   if (!body["action"].is_string()) return error_reply(400, "action: expected a string");
   const auto action = body["action"].get<std::string>();
   const auto only = [&](std::initializer_list<const char*> keys) -> std::optional<std::string> {
-    for (const auto& [key, value] : body.items()) {
+    for (const auto& item : body.items()) {
+      const std::string& key = item.key();
       if (key == "action") continue;
       if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) == keys.end())
         return fmt::format("unknown key '{}' for action '{}'", key, action);

@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "server/assets.hpp"
+#include "server/bounded_request.hpp"
 #include "server/codec.hpp"
 #include "server/foxglove_broadcast.hpp"
 #include "server/outbox.hpp"
@@ -24,55 +25,36 @@ namespace ef::server {
 
 namespace {
 
-// How much of a body over kMaxBodyBytes is read (and thrown away) before the 400 goes out: reading it
-// lets an ordinary client see the answer instead of a reset connection; beyond it the request ends early.
-constexpr std::size_t kMaxDrainBytes = 8 * 1024 * 1024;
-
-// websocketpp's request parser with a bounded body: a body declared over kMaxBodyBytes is counted and
-// discarded as it arrives, never stored, so that the API can answer it with cli.md's 400 and a reason
-// (websocketpp's own limit answers 413 before any handler runs, and a larger one would buffer the body).
-class BoundedRequest : public websocketpp::http::parser::request {
+// websocketpp's response, with the API's error document on every error it would send without a body
+// (its own refusals of a request it cannot parse: a header line without a colon, a bad method line, an
+// unsupported WebSocket version), so that every 4xx carries {"error": ...} (cli.md).
+class ApiResponse : public websocketpp::http::parser::response {
  public:
-  using request::request;
-
-  std::size_t consume(const char* buf, std::size_t len) {
-    const std::size_t used = request::consume(buf, len);
-    read_ += used;
-    if (!oversized_) {
-      const std::string& declared = get_header("Content-Length");
-      // A declared length that does not parse, or overflows, counts as too large to read at all.
-      if (!declared.empty()) {
-        const auto [end, ec] = std::from_chars(declared.data(), declared.data() + declared.size(), declared_);
-        if (ec != std::errc() || end != declared.data() + declared.size()) declared_ = std::numeric_limits<std::size_t>::max();
-        oversized_ = declared_ > kMaxBodyBytes;
-      }
-    }
-    // In the body (headers done, not ready) of a request too large to drain: end it now, by handing the
-    // parser the one byte it is told is left, rather than wait for bytes that are never read.
-    if (oversized_ && !ready() && m_body_bytes_needed > 0 && (declared_ > kMaxDrainBytes || read_ >= kMaxDrainBytes)) {
-      static constexpr char kEnd = 0;
-      m_body_bytes_needed = 1;
-      request::consume(&kEnd, 1);
-    }
-    if (oversized_) m_body.clear();
-    return used;
+  std::string raw() const {
+    if (get_status_code() < 400 || !get_body().empty()) return response::raw();
+    ApiResponse copy = *this;
+    const auto code = get_status_code();
+    // websocketpp's parse errors come with an empty reason phrase.
+    if (get_status_msg().empty()) copy.set_status(code, websocketpp::http::status_code::get_string(code));
+    std::string error = code == websocketpp::http::status_code::bad_request ? std::string("malformed HTTP request")
+                                                                            : copy.get_status_msg();
+    copy.replace_header("Content-Type", "application/json");
+    copy.replace_header("Connection", "close");
+    copy.set_body(nlohmann::json{{"error", error}}.dump());
+    return copy.response::raw();
   }
-
-  // True when the request declared a body over kMaxBodyBytes (what was read of it is gone).
-  bool oversized() const { return oversized_; }
-
- private:
-  bool oversized_ = false;
-  std::size_t declared_ = 0;  // Content-Length, once parsed
-  std::size_t read_ = 0;      // bytes of this request consumed so far
 };
 
-// websocketpp's asio configuration with BoundedRequest as the request type.
+// websocketpp's asio configuration with BoundedRequest and ApiResponse.
 struct ServerConfig : websocketpp::config::asio {
   using type = ServerConfig;
   using request_type = BoundedRequest;
+  using response_type = ApiResponse;
+  // Longer than kRequestTimeout, so that a request still incomplete gets the 408 first.
+  static const long timeout_open_handshake = 10000;
   struct transport_config : websocketpp::config::asio::transport_config {
     using request_type = BoundedRequest;
+    using response_type = ApiResponse;
   };
   using transport_type = websocketpp::transport::asio::endpoint<transport_config>;
 };
@@ -113,6 +95,8 @@ struct WebServer::Impl {
   std::uint64_t tick = 0;
   int bound_port = 0;
   std::atomic<std::uint64_t> dropped{0};
+  // Per accepted connection whose request is not complete yet: the deadline of its 408.
+  std::map<Handle, std::unique_ptr<asio::steady_timer>, std::owner_less<Handle>> pending;
 
   Impl(Station& s, ServerOptions o) : station(s), options(std::move(o)) {}
 
@@ -144,7 +128,40 @@ struct WebServer::Impl {
     con->set_body(std::move(body));
   }
 
+  // A connection is accepted: it has kRequestTimeout to deliver its whole request (a slow or
+  // incomplete one would otherwise hold its socket until websocketpp's own handshake time-out, which
+  // closes it without an answer).
+  void on_accept(Handle hdl) {
+    auto timer = std::make_unique<asio::steady_timer>(endpoint.get_io_service());
+    timer->expires_after(kRequestTimeout);
+    timer->async_wait([this, hdl](const asio::error_code& ec) {
+      if (!ec) time_out(hdl);
+    });
+    pending[hdl] = std::move(timer);
+  }
+
+  // Destroying the timer cancels its wait.
+  void answered(Handle hdl) { pending.erase(hdl); }
+
+  void time_out(Handle hdl) {
+    if (pending.erase(hdl) == 0) return;
+    websocketpp::lib::error_code ec;
+    auto con = endpoint.get_con_from_hdl(hdl, ec);
+    if (ec || con->get_state() != websocketpp::session::state::connecting) return;
+    const std::string body =
+        json{{"error", fmt::format("request not complete within {} s", std::chrono::duration<double>(kRequestTimeout).count())}}.dump();
+    std::string raw = "HTTP/1.1 408 Request Timeout\r\nContent-Type: application/json\r\nCache-Control: no-store\r\n";
+    raw += fmt::format("Content-Length: {}\r\nConnection: close\r\n\r\n", body.size());
+    raw += body;
+    // Written past websocketpp, which is still waiting to read the rest of the request; shutting the
+    // socket down then ends that read, and websocketpp closes the connection itself.
+    asio::error_code write_error;
+    asio::write(con->get_raw_socket(), asio::buffer(raw), write_error);
+    con->get_raw_socket().shutdown(asio::ip::tcp::socket::shutdown_both, write_error);
+  }
+
   void on_http(Handle hdl) {
+    answered(hdl);
     auto con = endpoint.get_con_from_hdl(hdl);
     if (!authorised(con)) {
       reply(con, 401, "application/json", json{{"error", "missing or wrong token"}}.dump());
@@ -178,14 +195,14 @@ struct WebServer::Impl {
   }
 
   bool on_validate(Handle hdl) {
+    answered(hdl);
     auto con = endpoint.get_con_from_hdl(hdl);
     if (!authorised(con)) {
-      con->set_status(websocketpp::http::status_code::unauthorized);
+      reply(con, 401, "application/json", json{{"error", "missing or wrong token"}}.dump());
       return false;
     }
     if (static_cast<int>(clients.size()) >= kMaxWebSocketClients) {
-      con->set_status(websocketpp::http::status_code::service_unavailable);
-      con->set_body(fmt::format("at most {} WebSocket clients", kMaxWebSocketClients));
+      reply(con, 503, "application/json", json{{"error", fmt::format("at most {} WebSocket clients", kMaxWebSocketClients)}}.dump());
       return false;
     }
     for (const auto& protocol : con->get_requested_subprotocols()) {
@@ -223,7 +240,10 @@ struct WebServer::Impl {
     }
   }
 
-  void on_close(Handle hdl) { clients.erase(hdl); }
+  void on_close(Handle hdl) {
+    pending.erase(hdl);
+    clients.erase(hdl);
+  }
 
   void on_message(Handle hdl, Endpoint::message_ptr message) {
     auto it = clients.find(hdl);
@@ -303,6 +323,7 @@ struct WebServer::Impl {
     endpoint.stop_listening(ec);
     for (auto& [hdl, client] : clients) endpoint.close(hdl, websocketpp::close::status::going_away, "server stopping", ec);
     clients.clear();
+    pending.clear();
     endpoint.stop();
   }
 };
@@ -327,17 +348,17 @@ WebServer::WebServer(Station& station, ServerOptions options) : impl_(std::make_
   Impl* impl = impl_.get();
   ep.set_http_handler([impl](Handle h) { impl->on_http(h); });
   ep.set_validate_handler([impl](Handle h) { return impl->on_validate(h); });
-  if (o.socket_send_buffer > 0) {
-    // After the accept (the socket-init handler sees the socket before it is open).
-    const int bytes = o.socket_send_buffer;
-    ep.set_tcp_post_init_handler([impl, bytes](Handle h) {
-      websocketpp::lib::error_code ec;
-      auto con = impl->endpoint.get_con_from_hdl(h, ec);
-      if (ec) return;
-      asio::error_code ignored;  // the kernel's own size stays if it refuses
-      con->get_raw_socket().set_option(asio::socket_base::send_buffer_size(bytes), ignored);
-    });
-  }
+  // After the accept (the socket-init handler sees the socket before it is open).
+  const int send_buffer = o.socket_send_buffer;
+  ep.set_tcp_post_init_handler([impl, send_buffer](Handle h) {
+    impl->on_accept(h);
+    if (send_buffer <= 0) return;
+    websocketpp::lib::error_code ec;
+    auto con = impl->endpoint.get_con_from_hdl(h, ec);
+    if (ec) return;
+    asio::error_code ignored;  // the kernel's own size stays if it refuses
+    con->get_raw_socket().set_option(asio::socket_base::send_buffer_size(send_buffer), ignored);
+  });
   ep.set_open_handler([impl](Handle h) { impl->on_open(h); });
   ep.set_close_handler([impl](Handle h) { impl->on_close(h); });
   ep.set_fail_handler([impl](Handle h) { impl->on_close(h); });

@@ -3,6 +3,7 @@
 // websocketpp lives in web_server.cpp alone: it is slow to compile.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -14,6 +15,9 @@ namespace ef::server {
 
 // Limits of the issue.
 inline constexpr int kMaxWebSocketClients = 64;
+// A connection that has not delivered its whole request within this is answered 408 and closed, so
+// that slow or incomplete requests cannot hold sockets without bound.
+inline constexpr std::chrono::milliseconds kRequestTimeout{3000};
 // A client whose unsent data passes this is dropped rather than buffered without bound.
 inline constexpr std::size_t kMaxBufferedBytes = 4 * 1024 * 1024;
 
