@@ -16,11 +16,31 @@ option(EVENTFLEET_BENCH "Build the Google Benchmark programs under bench/" ON)
 option(EVENTFLEET_MPI "Build `eventfleet sweep` with MPI (Debian's Open MPI), to spread sweeps over processes and hosts" ON)
 option(EVENTFLEET_PYTHON "Build the Python module eventfleet (pybind11, for Debian's /usr/bin/python3)" ON)
 option(EVENTFLEET_EXAMPLES "Build the numbered examples under examples/ (and test that they run)" ON)
+option(EVENTFLEET_TSAN "Build with ThreadSanitizer (the threaded parts' tests: scripts/test.sh's tsan step)" OFF)
+option(EVENTFLEET_FUZZ "Build the libFuzzer programs under fuzz/ (clang; everything instrumented, ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Werror)
 if(EVENTFLEET_SANITIZE)
   # -O1 keeps the sanitized suite fast enough for CI; it is still a Debug build (assertions on, -g).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+if(EVENTFLEET_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g -O1)
+  # asio's handler fences are std::atomic_thread_fence, which ThreadSanitizer does not model (gcc refuses
+  # them under it); its scheduler's mutex orders the handlers the server posts across threads.
+  add_compile_definitions(ASIO_DISABLE_FENCED_BLOCK)
+  add_link_options(-fsanitize=thread)
+endif()
+if(EVENTFLEET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EVENTFLEET_FUZZ needs clang (libFuzzer): configure with CXX=clang++ (scripts/fuzz.sh)")
+  endif()
+  # Coverage for libFuzzer in every library, the sanitizers that turn a silent fault into a finding.
+  # Warnings stay warnings: this build is for finding inputs, and gcc's -Werror build guards the code.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g -O1 -Wno-error)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
@@ -35,7 +55,7 @@ find_package(Threads REQUIRED)
 if(EVENTFLEET_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()
-if(EVENTFLEET_PYTHON AND EVENTFLEET_SANITIZE)
+if(EVENTFLEET_PYTHON AND (EVENTFLEET_SANITIZE OR EVENTFLEET_TSAN))
   # A sanitized module would need the sanitizer runtime preloaded into the interpreter.
   message(STATUS "eventfleet: the Python module is not built under the sanitizers")
   set(EVENTFLEET_PYTHON OFF)
@@ -51,6 +71,7 @@ endif()
 set(EVENTFLEET_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Outside benchmark data")
 
 add_subdirectory(src)
+add_subdirectory(fuzz)
 
 enable_testing()
 add_subdirectory(tests)

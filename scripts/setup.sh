@@ -10,6 +10,7 @@ packages=(
   libwebsocketpp-dev libasio-dev nodejs chromium
   openmpi-bin libopenmpi-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  clang libclang-rt-14-dev
 )
 # npm comes with some nodejs builds and is a separate Debian package otherwise.
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi

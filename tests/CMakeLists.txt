@@ -48,7 +48,13 @@ ef_test(cli        ef_core)   # end-to-end: runs the real eventfleet binary
 if(EVENTFLEET_MPI)
   target_compile_definitions(test_cli PRIVATE EVENTFLEET_HAVE_MPI=1)  # the sweep's mpirun test
 endif()
+ef_test(fuzz       ef_fuzz_harness)   # the fuzzers' seeds and regressions, replayed (fuzz/README.md)
 ef_test(campaign   ef_sim ef_core)   # randomized missions against the invariants (docs/campaign.md)
+# The soak (docs/soak.md): 100 UAVs for minutes of simulated time, too slow for the sanitized build, whose
+# suite does not list it.
+if(NOT EVENTFLEET_SANITIZE)
+  ef_test(soak     ef_sim ef_core)
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake OPTIONAL)  # the ground station (issue 6)
 
 # The Python module (cli.md, "Python"), with Debian's pytest, against the command line.

@@ -40,6 +40,10 @@ double rounding_of(const std::string& text) {
 MovingAiMap read_movingai_map(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open map file", file.string()));
+  return parse_movingai_map(in, file);
+}
+
+MovingAiMap parse_movingai_map(std::istream& in, const std::filesystem::path& file) {
   MovingAiMap map;
   std::string line;
   int line_no = 0;
@@ -73,13 +77,15 @@ MovingAiMap read_movingai_map(const std::filesystem::path& file) {
   if (!in_grid) fail(file, line_no, "missing 'map' line before the grid");
   map.width = width;
   map.height = height;
-  map.passable.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  // Grown a row at a time, as the rows arrive: a header may declare up to 10^10 cells, and only a file that
+  // holds them may cost their memory.
   for (int y = 0; y < height; ++y) {
     if (!std::getline(in, line)) fail(file, line_no, fmt::format("expected {} grid rows, found {}", height, y));
     ++line_no;
     line = strip_cr(line);
     if (static_cast<int>(line.size()) != width)
       fail(file, line_no, fmt::format("grid row {} has {} cells, expected {}", y, line.size(), width));
+    map.passable.resize(map.passable.size() + static_cast<std::size_t>(width), 0);
     for (int x = 0; x < width; ++x) {
       char c = line[static_cast<std::size_t>(x)];
       switch (c) {
@@ -103,6 +109,10 @@ MovingAiMap read_movingai_map(const std::filesystem::path& file) {
 std::vector<ScenQuery> read_movingai_scen(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open scenario file", file.string()));
+  return parse_movingai_scen(in, file);
+}
+
+std::vector<ScenQuery> parse_movingai_scen(std::istream& in, const std::filesystem::path& file) {
   std::vector<ScenQuery> queries;
   std::string line;
   int line_no = 0;

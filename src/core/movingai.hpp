@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,11 @@ struct ScenQuery {
   double rounding = 0.0;
 };
 
-// Throws InputError naming the file and line on any malformed content.
+// Throws ScenarioError naming the file and line on any malformed content.
 MovingAiMap read_movingai_map(const std::filesystem::path& file);
 std::vector<ScenQuery> read_movingai_scen(const std::filesystem::path& file);
+// The same from a stream; `file` names it in the messages.
+MovingAiMap parse_movingai_map(std::istream& in, const std::filesystem::path& file);
+std::vector<ScenQuery> parse_movingai_scen(std::istream& in, const std::filesystem::path& file);
 
 }  // namespace ef

@@ -15,6 +15,14 @@
 #include "core/error.hpp"
 
 namespace ef::yaml {
+
+Node::Node() = default;
+Node::Node(const Node&) = default;
+Node::Node(Node&&) noexcept = default;
+Node& Node::operator=(const Node&) = default;
+Node& Node::operator=(Node&&) noexcept = default;
+Node::~Node() = default;
+
 namespace {
 
 class TreeBuilder : public YAML::EventHandler {

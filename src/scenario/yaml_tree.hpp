@@ -24,12 +24,23 @@ struct Node {
   std::vector<Node> items;                      // sequences
   std::vector<std::pair<Node, Node>> entries;   // maps, in file order (keys are scalars)
 
-  const Node* find(std::string_view key) const {
-    for (const auto& [k, v] : entries)
-      if (k.value == key) return &v;
-    return nullptr;
-  }
+  // Declared here, defaulted in yaml_tree.cpp: a Node holds pairs of Nodes, and clang with libstdc++
+  // would otherwise need the implicit ones while Node is still incomplete.
+  Node();
+  Node(const Node&);
+  Node(Node&&) noexcept;
+  Node& operator=(const Node&);
+  Node& operator=(Node&&) noexcept;
+  ~Node();
+
+  const Node* find(std::string_view key) const;
 };
+
+inline const Node* Node::find(std::string_view key) const {
+  for (const auto& [k, v] : entries)
+    if (k.value == key) return &v;
+  return nullptr;
+}
 
 // Parses `text`; throws ef::InputError "name:line:col: reason" on any syntax or structural problem.
 Node parse(std::string_view text, const std::string& name);
