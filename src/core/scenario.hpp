@@ -89,9 +89,21 @@ struct ScriptedEvent {
   int uavs = 1;
 };
 
+// A fault injected into one vehicle (scenario.md, "Faults": `failures`).
+enum class FailureKind : std::uint8_t {
+  land,   // the vehicle lands where it is and takes no work (the default)
+  link,   // its set-points stop arriving for `duration` s (for ever without one): its supervisor's
+          // watchdog holds it after 0.5 s and lands it after 2 s
+  rotor   // rotor `rotor` keeps `efficiency` of its thrust from then on (0: lost): a tumble the
+          // supervisor cuts, or a vehicle it flags degraded
+};
 struct Failure {
   std::string vehicle;
   double time = 0.0;
+  FailureKind kind = FailureKind::land;
+  std::optional<double> duration;  // link only
+  int rotor = 1;                   // rotor only: 1..4, in the layout's numbering
+  double efficiency = 0.0;         // rotor only: in [0, 1)
 };
 
 struct Domain {

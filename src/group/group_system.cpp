@@ -105,7 +105,7 @@ struct GroupSystem::Impl {
         handling(sc.grid,
                  dispatch::DispatchConfig{sc.vehicle.separation, sc.vehicle.max_speed,
                                           opts.hold_partial ? dispatch::QueuePolicy::hold : dispatch::QueuePolicy::wait,
-                                          opts.slot_spacing},
+                                          opts.slot_spacing, opts.ring_spacing},
                  space),
         progress(sc.vehicles.size()) {
     rec.resize(sc.vehicles.size());

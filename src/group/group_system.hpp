@@ -44,6 +44,8 @@ struct GroupOptions {
   // slots placed one by one (DispatchConfig::slot_spacing; 0: vehicle.separation). The mission passes the
   // avoidance's safety distance, at which hovering UAVs rest without pushing each other away.
   double slot_spacing = 0.0;
+  // The spacing of an event's ring (DispatchConfig::ring_spacing; 0: vehicle.separation).
+  double ring_spacing = 0.0;
 };
 
 // One event as the Group System keeps it.

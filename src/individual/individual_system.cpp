@@ -41,7 +41,16 @@ void IndividualSystem::step(const Setpoint& setpoint) {
     const auto& m = sensor_->update(s.position, s.velocity);
     stack_.set_measurement(m.position, m.velocity);
   }
-  stack_.step(setpoint);
+  if (link_up_)
+    stack_.step(setpoint);
+  else
+    stack_.step_without_setpoint();
+}
+
+void IndividualSystem::set_rotor_efficiency(int rotor, double efficiency) {
+  vehicle::RotorVector e = stack_.quadcopter().rotor_efficiency();
+  e[rotor - 1] = efficiency;
+  stack_.set_rotor_efficiency(e);
 }
 
 bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner) {

@@ -83,7 +83,21 @@ class IndividualSystem {
   std::optional<Arrival> arrival() const;
 
   bool airborne() const { return stack_.mode() != control::FlightMode::landed; }
-  bool landing_or_landed() const { return stack_.mode() == control::FlightMode::landing || !airborne(); }
+  // Landing, landed, or falling with its motors cut: it flies no set-point any more.
+  bool landing_or_landed() const { return stack_.mode() != control::FlightMode::flying; }
+  // It flies the set-points it is given now: flying, its link up, and not held by its watchdog. A vehicle
+  // that does not is passive to the safety filter: its neighbours keep the distance alone.
+  bool obeys_setpoints() const {
+    return stack_.mode() == control::FlightMode::flying && link_up_ &&
+           stack_.supervisor().verdict() == control::SupervisorVerdict::nominal;
+  }
+
+  // Faults (scenario.md, "Faults"): the link that carries the set-points to the vehicle (down: the flight
+  // stack gets none, and its supervisor's watchdog acts), and one rotor's thrust efficiency.
+  void set_link(bool up) { link_up_ = up; }
+  bool link_up() const { return link_up_; }
+  void set_rotor_efficiency(int rotor, double efficiency);
+  const control::Supervisor& supervisor() const { return stack_.supervisor(); }
   void land() { stack_.land(0.0); follower_.reset(); }
   // Back in service after a failure is cleared: a fresh take-off, hovering at `altitude_z` above where it
   // landed.
@@ -112,6 +126,7 @@ class IndividualSystem {
   bool has_goal_ = false;
   Setpoint hold_;
   int planning_failures_ = 0;
+  bool link_up_ = true;
   std::optional<vehicle::Sensor> sensor_;
   std::optional<vehicle::Wind> wind_;
 };

@@ -49,8 +49,15 @@ class ScenarioParser {
     if (const Node* n = root.find("seed")) sc.seed = r_.unsigned_integer(*n, "seed");
     parse_domain(r_.require(root, "", "domain"), sc);
     parse_fleet(r_.require(root, "", "fleet"), sc);
+    // The memory bound first with the levels the demand names (read leniently; the strict reading
+    // follows): reading a density over a grid far over the bound would itself take seconds.
+    {
+      int levels = declared_levels(r_.require(root, "", "demand"));
+      if (!sc.vehicles.empty()) levels = std::min(levels, static_cast<int>(sc.vehicles.size()));
+      check_memory(sc, levels);
+    }
     parse_demand(r_.require(root, "", "demand"), sc);
-    check_memory(sc);
+    check_memory(sc, sc.max_uavs());
     if (const Node* n = root.find("cost")) parse_cost(*n, sc);
     if (const Node* n = root.find("vehicle")) parse_vehicle(*n, sc);
     if (count_node_) draw_starts(*count_node_, sc);
@@ -483,7 +490,7 @@ class ScenarioParser {
     for (std::size_t i = 0; i < node.items.size(); ++i) {
       const std::string fp = Reader::index("failures", i);
       const Node& fn = node.items[i];
-      r_.keys(fn, fp, {"vehicle", "time"});
+      r_.keys(fn, fp, {"vehicle", "time", "kind", "duration", "rotor", "efficiency"});
       Failure f;
       const Node& vn = r_.require(fn, fp, "vehicle");
       f.vehicle = r_.string(vn, fp + ".vehicle");
@@ -491,19 +498,47 @@ class ScenarioParser {
       for (const Failure& other : sc.failures)
         if (other.vehicle == f.vehicle) r_.fail(vn, fp + ".vehicle", fmt::format("vehicle '{}' already fails earlier in the list", f.vehicle));
       f.time = r_.non_negative(r_.require(fn, fp, "time"), fp + ".time");
+      if (const Node* k = fn.find("kind")) {
+        const std::string kind = r_.string(*k, fp + ".kind");
+        if (kind == "land") f.kind = FailureKind::land;
+        else if (kind == "link") f.kind = FailureKind::link;
+        else if (kind == "rotor") f.kind = FailureKind::rotor;
+        else r_.fail(*k, fp + ".kind", fmt::format("'{}' is not one of land, link, rotor", kind));
+      }
+      auto only_for = [&](const char* key, FailureKind kind, const char* kind_name) -> const Node* {
+        const Node* n = fn.find(key);
+        if (n && f.kind != kind) r_.fail(*n, fp + "." + key, fmt::format("only a failure of kind {} takes it", kind_name));
+        return n;
+      };
+      if (const Node* n = only_for("duration", FailureKind::link, "link")) f.duration = r_.positive(*n, fp + ".duration");
+      if (const Node* n = only_for("rotor", FailureKind::rotor, "rotor")) f.rotor = static_cast<int>(r_.integer(*n, fp + ".rotor", 1, 4));
+      if (const Node* n = only_for("efficiency", FailureKind::rotor, "rotor"))
+        f.efficiency = r_.number_in(*n, fp + ".efficiency", 0.0, 0.999, "in [0, 1) (1 would be no fault)");
       sc.failures.push_back(f);
     }
   }
 
   // A grid the program could not keep: refused with the estimate and the bound (kMemoryBound).
-  void check_memory(const Scenario& sc) const {
+  // The largest `uavs` of the demand entries that give one as a plain integer (at least 1).
+  static int declared_levels(const Node& demand) {
+    int levels = 1;
+    for (const Node& e : demand.items) {
+      const Node* u = e.find("uavs");
+      if (!u || u->kind != Node::Kind::scalar || u->quoted || u->value.empty() || u->value.size() > 6) continue;
+      if (u->value.find_first_not_of("0123456789") != std::string::npos) continue;
+      levels = std::max(levels, std::stoi(u->value));
+    }
+    return levels;
+  }
+
+  void check_memory(const Scenario& sc, int levels) const {
     const double cells = static_cast<double>(sc.grid.size());
-    const double bytes = cells * (kBytesPerCellBase + kBytesPerCellPerLevel * sc.max_uavs());
+    const double bytes = cells * (kBytesPerCellBase + kBytesPerCellPerLevel * levels);
     if (bytes <= kMemoryBound || !domain_node_) return;
     r_.fail(cells_node_ ? *cells_node_ : *domain_node_, cells_node_ ? "domain.cells" : "domain",
             fmt::format("{:.0f} cells with {} demand levels need about {:.1f} GiB for a mission ({:.0f} + {:.0f} M bytes "
                         "per cell), over the {:.0f} GiB this program is bounded to; use fewer cells",
-                        cells, sc.max_uavs(), bytes / (1024.0 * 1024 * 1024), kBytesPerCellBase, kBytesPerCellPerLevel,
+                        cells, levels, bytes / (1024.0 * 1024 * 1024), kBytesPerCellBase, kBytesPerCellPerLevel,
                         kMemoryBound / (1024.0 * 1024 * 1024)));
   }
 

@@ -9,6 +9,7 @@
 //                                              (C / m) u (the turbulence is slow next to the loop)
 //   gusts       (C / m) peak / kp              the same for the largest gust (it pushes every vehicle)
 // Zero without faults, so a scenario without them flies exactly as before.
+// In wind the filter's commands also get disturbance_speed to spare (AvoidanceConfig::disturbance_speed).
 #pragma once
 
 #include "core/scenario.hpp"
@@ -17,7 +18,12 @@
 namespace ef::sim {
 
 double fault_margin(const Scenario& scenario);
-// `config` with fault_margin added to its margin (and to the passing layer's distance).
+// The drift a wind may add to a velocity command flown by the velocity loop alone (its horizontal
+// integrators reset under the filter's commands): (C / m) (|mean| + 3 sqrt(2) sigma_u + largest gust) / kd.
+// Zero in still air.
+double disturbance_speed(const Scenario& scenario);
+// `config` with fault_margin added to its margin (and to the passing layer's distance), and with
+// disturbance_speed.
 avoidance::AvoidanceConfig with_fault_margin(avoidance::AvoidanceConfig config, const Scenario& scenario);
 
 }  // namespace ef::sim

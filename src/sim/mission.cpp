@@ -56,6 +56,8 @@ group::GroupOptions group_options(const Scenario& sc, const MissionOptions& opti
   g.target_spacing = std::max(sc.vehicle.separation, avoid.pass_range);
   g.wall_clearance = avoid.wall_clearance;
   g.slot_spacing = avoid.safety_distance();
+  // With faults the filter keeps the vehicles farther apart than the normative ring allows them to sit.
+  if (fault_margin(sc) > 0.0) g.ring_spacing = avoid.safety_distance();
   return g;
 }
 
@@ -78,6 +80,12 @@ struct Mission::Impl {
   EventSource source;
   std::vector<std::string> event_sources;  // per event id: "scripted", "poisson" or "external"
   std::vector<bool> failure_applied;
+  // Per vehicle: when its lost link comes back; what its supervisor did that the mission has handled.
+  std::vector<std::optional<double>> link_restore;
+  std::vector<control::SupervisorVerdict> taken_down;  // nominal: flying for the Group System
+  std::vector<std::uint8_t> held, degraded;
+  std::vector<std::uint8_t> restart_pending;  // back in service once down and clear (fail())
+  int supervisor_holds = 0, supervisor_landings = 0, supervisor_cuts = 0;
   std::int64_t steps = 0;
   bool closed = false;
   mutable std::optional<double> done_since;  // without a duration: since when every event is done
@@ -129,6 +137,11 @@ struct Mission::Impl {
     for (std::size_t i = 0; i < sc.vehicles.size(); ++i)
       uavs.emplace_back(static_cast<int>(i), sc.vehicles[i].id, config, starts[i]);
     failure_applied.assign(sc.failures.size(), false);
+    link_restore.assign(uavs.size(), std::nullopt);
+    taken_down.assign(uavs.size(), control::SupervisorVerdict::nominal);
+    held.assign(uavs.size(), 0);
+    degraded.assign(uavs.size(), 0);
+    restart_pending.assign(uavs.size(), 0);
     if (options.record_flights) flight_log.emplace(uavs.size());
     send(group.start(vehicle_states()));
   }
@@ -172,14 +185,93 @@ struct Mission::Impl {
     return id;
   }
 
-  // A vehicle fails (it lands where it is) or comes back (a fresh take-off where it landed).
+  // A vehicle fails (it lands where it is) or comes back. Back in service: in the air, it flies on from where it is; on the ground, it takes off only
+  // once nothing airborne is near its hover point (clear_above), and until then it stays failed to the
+  // Group System while supervise() retries.
   void fail(std::size_t v, bool failed) {
-    if (!group.set_failed(static_cast<int>(v), failed)) return;
-    if (flight_log) flight_log->cancelled(static_cast<int>(v));
-    if (failed)
+    if (failed) {
+      restart_pending[v] = 0;
+      if (!group.set_failed(static_cast<int>(v), true)) return;
+      if (flight_log) flight_log->cancelled(static_cast<int>(v));
       uavs[v].land();
-    else
-      uavs[v].restart(sc.domain.altitude);
+      return;
+    }
+    if (group.vehicles()[v].status != VehicleStatus::failed) return;
+    // Still in the air (landing, or falling after a cut): it takes over where it is, with no jump. On the
+    // ground: a take-off to the altitude, once nothing is near its hover point.
+    const bool in_air = uavs[v].airborne();
+    if (!in_air && !clear_above(v)) {
+      restart_pending[v] = 1;
+      return;
+    }
+    restart_pending[v] = 0;
+    group.set_failed(static_cast<int>(v), false);
+    if (flight_log) flight_log->cancelled(static_cast<int>(v));
+    taken_down[v] = control::SupervisorVerdict::nominal;
+    uavs[v].restart(in_air ? uavs[v].state().position.z() : sc.domain.altitude);
+  }
+
+  void inject(const Failure& f, double t) {
+    const int index = sc.vehicle_index(f.vehicle);
+    if (index < 0) return;
+    const auto v = static_cast<std::size_t>(index);
+    switch (f.kind) {
+      case FailureKind::land:
+        fail(v, true);
+        break;
+      case FailureKind::link:
+        uavs[v].set_link(false);
+        if (f.duration) link_restore[v] = t + *f.duration;
+        break;
+      case FailureKind::rotor:
+        uavs[v].set_rotor_efficiency(f.rotor, f.efficiency);
+        break;
+    }
+  }
+
+  // Nothing airborne near the point above a landed vehicle where its take-off puts it (restart() places it
+  // there hovering): twice the filter's safety distance, so that it is not born inside a neighbour's.
+  bool clear_above(std::size_t v) const {
+    Vec3 p = uavs[v].state().position;
+    p[2] = sc.domain.altitude;
+    const double clear = 2.0 * filter.config().safety_distance();
+    for (std::size_t i = 0; i < uavs.size(); ++i)
+      if (i != v && uavs[i].airborne() && (uavs[i].state().position - p).norm() < clear) return false;
+    return true;
+  }
+
+  // What the vehicles' supervisors decided since the last tick. A watchdog landing, a tumble cut or a
+  // degraded vehicle is a failure to the Group System (its work is handed on); a vehicle the watchdog
+  // landed is free again once it is down and its link is back.
+  void supervise(double t) {
+    for (std::size_t v = 0; v < uavs.size(); ++v) {
+      if (link_restore[v] && t >= *link_restore[v] - 1e-9) {
+        uavs[v].set_link(true);
+        link_restore[v].reset();
+      }
+      const auto& supervisor = uavs[v].supervisor();
+      const auto verdict = supervisor.verdict();
+      // A degraded vehicle cannot fly what it is asked (it would hold its event's slot and never arrive):
+      // it lands, and its work is handed on.
+      if (supervisor.degraded() && !degraded[v]) {
+        degraded[v] = 1;
+        fail(v, true);
+      }
+      if (verdict == control::SupervisorVerdict::holding) {
+        if (!held[v]) ++supervisor_holds;
+        held[v] = 1;
+      } else if (verdict == control::SupervisorVerdict::nominal) {
+        held[v] = 0;
+      }
+      const bool down = verdict == control::SupervisorVerdict::landing || verdict == control::SupervisorVerdict::cut;
+      if (down && taken_down[v] == control::SupervisorVerdict::nominal) {
+        taken_down[v] = verdict;
+        ++(verdict == control::SupervisorVerdict::cut ? supervisor_cuts : supervisor_landings);
+        if (group.set_failed(static_cast<int>(v), true) && flight_log) flight_log->cancelled(static_cast<int>(v));
+      }
+      if (taken_down[v] == control::SupervisorVerdict::landing && uavs[v].link_up()) restart_pending[v] = 1;
+      if (restart_pending[v]) fail(v, false);
+    }
   }
 
   void group_tick() {
@@ -187,9 +279,9 @@ struct Mission::Impl {
     for (std::size_t k = 0; k < sc.failures.size(); ++k) {
       if (failure_applied[k] || sc.failures[k].time > t) continue;
       failure_applied[k] = true;
-      const int v = sc.vehicle_index(sc.failures[k].vehicle);
-      if (v >= 0) fail(static_cast<std::size_t>(v), true);
+      inject(sc.failures[k], t);
     }
+    supervise(t);
     for (const auto& f : source.take_due(t)) {
       if (duration && f.time > *duration) continue;
       add_event(f.position, f.uavs, f.time, f.source);
@@ -213,7 +305,8 @@ struct Mission::Impl {
       states[k] = uavs[flying[k]].measured_state();
       setpoints[k] = uavs[flying[k]].control();
       // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
-      passive[k] = uavs[flying[k]].landing_or_landed() ? 1 : 0;
+      // So does one that its watchdog holds or whose link is down.
+      passive[k] = uavs[flying[k]].obeys_setpoints() ? 0 : 1;
       ids[k] = states[k].vehicle;
       const std::size_t v = flying[k];
       commands[k] = passive[k] == 0 ? last_command[v].value_or(states[k].velocity) : states[k].velocity;
@@ -454,6 +547,10 @@ MissionMetrics Mission::metrics() const {
   out.stalls_respaced = m.group.stalls().respaced;
   out.stall_rejections = m.group.stalls().rejected;
   for (const auto& u : m.uavs) out.planning_failures += u.planning_failures();
+  out.supervisor_holds = m.supervisor_holds;
+  out.supervisor_landings = m.supervisor_landings;
+  out.supervisor_cuts = m.supervisor_cuts;
+  out.degraded_uavs = static_cast<int>(std::count(m.degraded.begin(), m.degraded.end(), 1));
   out.real_time_factor = m.times.total > 0.0 ? m.now() / m.times.total : 0.0;
   return out;
 }

@@ -66,6 +66,9 @@ struct MissionMetrics {
   int stalls_respaced = 0;  // times a stalled event's slots were placed again further apart
   int stall_rejections = 0;  // events rejected because their UAVs stayed stalled (group::kStallLimit reports)
   int planning_failures = 0;  // goals no path could be planned to (the UAV then held where it was)
+  // What the vehicles' supervisors did (individual/control/supervisor.hpp): watchdog holds, watchdog
+  // landings and tumble cuts (each a failure to the Group System), and vehicles flagged degraded.
+  int supervisor_holds = 0, supervisor_landings = 0, supervisor_cuts = 0, degraded_uavs = 0;
   double real_time_factor = 0.0;  // simulated seconds per wall second, so far
 };
 

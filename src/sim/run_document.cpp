@@ -45,6 +45,10 @@ nlohmann::json summary_of(const Mission& mission, const WaitBreakdown& breakdown
   summary["stalls_respaced"] = metrics.stalls_respaced;
   summary["stall_rejections"] = metrics.stall_rejections;
   summary["planning_failures"] = metrics.planning_failures;
+  summary["supervisor"] = {{"holds", metrics.supervisor_holds},
+                           {"landings", metrics.supervisor_landings},
+                           {"cuts", metrics.supervisor_cuts},
+                           {"degraded", metrics.degraded_uavs}};
   summary["coverage_bound"] = mission.coverage_bound();
   {
     // Where the mean waiting time goes (sim/wait_breakdown.hpp, docs/mission.md): parts that sum to it.

@@ -56,6 +56,17 @@ RotorVector Quadcopter::clamp_command(const RotorVector& rotor_speed_command) co
   return rotor_speed_command.cwiseMax(params_.min_rotor_speed).cwiseMin(params_.max_rotor_speed);
 }
 
+void Quadcopter::set_rotor_efficiency(const RotorVector& efficiency) {
+  efficiency_ = efficiency.cwiseMax(0.0).cwiseMin(1.0);
+  rotor_fault_ = (efficiency_.array() != 1.0).any();
+}
+
+Wrench Quadcopter::wrench_of(const RotorVector& rotor_speed) const {
+  if (!rotor_fault_) return mixer_.wrench_from_speeds(rotor_speed);
+  const RotorVector thrusts = (params_.thrust_coefficient * rotor_speed.array().square()).matrix();
+  return mixer_.wrench_from_thrusts(thrusts.cwiseProduct(efficiency_));
+}
+
 QuadcopterStateVector Quadcopter::derivative(const QuadcopterStateVector& x, const RotorVector& command) const {
   QuadcopterStateVector dx;
   const Vec3 v = x.segment<3>(StateIndex::velocity);
@@ -69,7 +80,7 @@ QuadcopterStateVector Quadcopter::derivative(const QuadcopterStateVector& x, con
   const Vec3 body_z(2.0 * (qx * qz + qw * qy) * inv_norm2, 2.0 * (qy * qz - qw * qx) * inv_norm2,
                     1.0 - 2.0 * (qx * qx + qy * qy) * inv_norm2);
 
-  const Wrench u = mixer_.wrench_from_speeds(rotor);
+  const Wrench u = wrench_of(rotor);
   const double thrust = u[0];
   const Vec3 torque = u.tail<3>();
 

@@ -39,6 +39,10 @@ class Quadcopter {
   // the drag acts on the velocity relative to it (scenario.md, "Faults"). Zero: still air.
   void set_air_velocity(const Vec3& air) { air_ = air; }
   const Vec3& air_velocity() const { return air_; }
+  // A rotor fault (scenario.md, "Faults": failures of kind rotor): each rotor's thrust is its
+  // efficiency times b omega^2 (1: sound, 0: lost). All 1: the model is unchanged to the last bit.
+  void set_rotor_efficiency(const RotorVector& efficiency);
+  const RotorVector& rotor_efficiency() const { return efficiency_; }
 
   // Advances by dt (s) with one RK4 step. The rotor speed command is clamped to
   // [min_rotor_speed, max_rotor_speed] and held over the step; the rotors follow it through the motor lag.
@@ -64,7 +68,7 @@ class Quadcopter {
   Vec3 body_rates() const { return x_.segment<3>(StateIndex::body_rates); }
   RotorVector rotor_speed() const { return x_.segment<4>(StateIndex::rotor_speed); }
   // The wrench (T, tau) the current rotor speeds produce.
-  Wrench wrench() const { return mixer_.wrench_from_speeds(rotor_speed()); }
+  Wrench wrench() const { return wrench_of(rotor_speed()); }
 
   // What a measurement of this vehicle would report at `time`.
   VehicleState vehicle_state(double time) const;
@@ -78,6 +82,9 @@ class Quadcopter {
   QuadcopterParams params_;
   Mixer mixer_;
   Vec3 air_ = Vec3::Zero();
+  RotorVector efficiency_ = RotorVector::Ones();
+  bool rotor_fault_ = false;
+  Wrench wrench_of(const RotorVector& rotor_speed) const;
   Eigen::Vector3d inverse_inertia_;
   double inverse_mass_ = 0.0;
   double inverse_motor_time_constant_ = 0.0;

@@ -22,11 +22,17 @@ EventHandling::EventHandling(const Grid& grid, DispatchConfig config, std::optio
 
 std::vector<Vec3> EventHandling::place(const Vec3& centre, int uavs, const std::vector<Vec3>& claimed,
                                        double spacing) const {
-  auto slots = place_slots(space_, centre, uavs, config_.separation, claimed, spacing);
-  if (slots.empty() && space_.clearance() > 0.0 &&
-      place_slots(space_, centre, uavs, config_.separation, {}, spacing).empty())
-    slots = place_slots(open_, centre, uavs, config_.separation, claimed, spacing);
-  return slots;
+  auto on_ring = [&](double ring) {
+    auto slots = place_slots(space_, centre, uavs, ring, claimed, spacing);
+    if (slots.empty() && space_.clearance() > 0.0 && place_slots(space_, centre, uavs, ring, {}, spacing).empty())
+      slots = place_slots(open_, centre, uavs, ring, claimed, spacing);
+    return slots;
+  };
+  if (config_.ring_spacing > config_.separation) {
+    auto wide = on_ring(config_.ring_spacing);
+    if (!wide.empty()) return wide;
+  }
+  return on_ring(config_.separation);
 }
 
 std::optional<std::string> EventHandling::check(const Event& event, int active_vehicles) const {
@@ -87,7 +93,10 @@ std::vector<std::pair<int, Vec3>> EventHandling::respace(int event, double extra
   for (const Vec3& s : entry->slots)
     if (auto it = std::find(others.begin(), others.end(), s); it != others.end()) others.erase(it);
   const double spacing = std::max(config_.separation, config_.slot_spacing) + extra;
-  auto slots = place_slots(space_, entry->event.position, entry->event.uavs, config_.separation, others, spacing);
+  const double ring = std::max(config_.separation, config_.ring_spacing);
+  auto slots = place_slots(space_, entry->event.position, entry->event.uavs, ring, others, spacing);
+  if (slots.empty() && ring > config_.separation)
+    slots = place_slots(space_, entry->event.position, entry->event.uavs, config_.separation, others, spacing);
   if (slots.empty()) return {};
   entry->slots = std::move(slots);
   entry->field.clear();

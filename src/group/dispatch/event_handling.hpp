@@ -36,6 +36,10 @@ struct DispatchConfig {
   // Kept between claimed slots of different events, from UAVs out of service, and between slots placed one
   // by one (place_slots' `spacing`; 0: separation). The Group System passes the avoidance's safety distance.
   double slot_spacing = 0.0;
+  // The spacing of an event's ring (0: separation, cli.md's ring). A scenario with faults passes the
+  // avoidance's widened safety distance: its UAVs cannot hold a ring only `separation` wide (docs/soak.md).
+  // Where that ring cannot be placed, the normative one is tried, so that no event waits on it.
+  double ring_spacing = 0.0;
 };
 
 // What the Group System knows of the fleet at one tick: position (domain coordinates), whether the UAV

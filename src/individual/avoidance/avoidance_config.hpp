@@ -70,6 +70,11 @@ struct AvoidanceConfig {
   // all of it.
   double wall_gain = 1.2;
 
+  // The speed a disturbance may add to a commanded velocity (m/s; 0 in still air): a safety filter's
+  // velocity command is flown by the velocity loop alone, whose steady error under a wind's drag is
+  // (C/m) |v_air| / kd. Every pair's and wall's condition is asked of the command with this much to
+  // spare (sim/fault_margin.hpp), so that the flown motion still meets it.
+  double disturbance_speed = 0.0;
   // The distance the barrier keeps: separation + margin.
   double safety_distance() const { return separation + margin; }
   bool passing() const { return pass_distance > 0.0; }

@@ -65,8 +65,9 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
     blocking = 0.0;
     desired = wanted;
     vertical_share.fill(0);
-    // Beyond this distance 0.5 gamma h > 2 prune_speed (below): the pair cannot bind.
-    const double binding = safety + 4.0 * prune_speed / gamma + 1e-6;
+    // Beyond this distance 0.5 gamma h > 2 prune_speed + disturbance (below): the pair cannot bind.
+    const double disturbance = c.disturbance_speed;
+    const double binding = safety + (4.0 * prune_speed + 2.0 * disturbance) / gamma + 1e-6;
     for (const std::size_t j : list) {
       Vec3 away = fleet.positions[i] - fleet.positions[j];
       const double distance2 = away.squaredNorm();
@@ -83,7 +84,7 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
       const double h = distance - safety;  // barrier h_ij = |p_i - p_j| - D_s
       // With every bound <= 0 the origin is feasible, so the projection moves `desired` by at most its
       // length: a half-space that holds for every |v| <= 2 |desired| cannot bind.
-      if (!alone && 0.5 * gamma * h > 2.0 * prune_speed + 1e-9) continue;
+      if (!alone && 0.5 * gamma * h > 2.0 * prune_speed + disturbance + 1e-9) continue;
       // dh/dt = away . (v_i - v_j) >= -gamma h, shared between the two: i answers for half of it, given
       // j's motion away from i (a neighbour moving out of the way lets a queue move on: the credit). Against
       // a passive j, i answers for all of it, j's measured motion towards i included.
@@ -103,7 +104,10 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
       // lets i approach at its floor whatever the condition says.
       const bool holding = !alone && desired_speed > kHold && std::abs(away.z()) <= kStacked &&
                            fleet.command(j).squaredNorm() < kHold * kHold && vj.squaredNorm() < kHold * kHold;
-      const double bound = alone || holding ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
+      double bound = alone || holding ? -gamma * h + away.dot(vj) : -0.5 * gamma * h + neighbour;
+      // In wind, the command meets the condition with the drift the velocity loop may add to spare: i
+      // answers for its own drift, j for its (a passive j's is in its measured velocity).
+      if (disturbance > 0.0) bound += disturbance;
       if (bound < -2.0 * prune_speed - 1e-9) continue;  // the same argument
       constraint_neighbour[count] = fleet.ids[j];
       constraint_distance[count] = distance;
@@ -153,7 +157,8 @@ Vec3 barrier_velocity(const AvoidanceConfig& c, std::size_t i, std::span<const s
       const double reach_speed = std::max(2.0 * prune_speed, c.max_speed);
       fleet.space->walls_near(fleet.positions[i], clearance + reach_speed / wall_gain + 1e-6, walls, kMaxWalls);
       for (const FreeSpace::Wall& w : walls) {
-        const double bound = -wall_gain * (w.distance - clearance);
+        double bound = -wall_gain * (w.distance - clearance);
+        if (c.disturbance_speed > 0.0) bound += c.disturbance_speed;
         if (bound < -reach_speed - 1e-9) continue;
         constraint_neighbour[count] = -1;
         constraint_distance[count] = std::numeric_limits<double>::infinity();  // never a neighbour that holds i

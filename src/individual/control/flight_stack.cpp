@@ -73,6 +73,11 @@ void FlightStack::reset_hover(const Vec3& position, double yaw, double time) {
   steps_ = 0;
   time_origin_ = time;
   mode_ = FlightMode::flying;
+  supervisor_.reset();
+  holding_ = false;
+  last_setpoint_ = Setpoint{};
+  last_setpoint_.position = position;
+  last_setpoint_.yaw = yaw;
 }
 
 void FlightStack::land(double ground_z) {
@@ -109,6 +114,44 @@ void FlightStack::control_step(const Setpoint& setpoint) {
 }
 
 void FlightStack::step(const Setpoint& setpoint) {
+  last_setpoint_ = setpoint;
+  advance(setpoint, true);
+}
+
+void FlightStack::step_without_setpoint() { advance(last_setpoint_, false); }
+
+void FlightStack::supervise(bool received) {
+  if (mode_ != FlightMode::flying && mode_ != FlightMode::landing) return;
+  // Saturated: the position loop asked for more collective thrust than its limit, or the mixer could
+  // not give what it asked.
+  const bool saturated = position_.thrust_limited_high() ||
+                         (mix_.thrust_limited && mix_.achieved[0] < attitude_target_.thrust);
+  const Eigen::Quaterniond q = quad_.quaternion();
+  const double cos_tilt = 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y());  // R(2, 2)
+  switch (supervisor_.check(step_seconds, received, cos_tilt, saturated)) {
+    case SupervisorVerdict::cut:
+      disarm(ground_z_);
+      break;
+    case SupervisorVerdict::landing:
+      land(ground_z_);
+      break;
+    case SupervisorVerdict::holding:
+      if (!holding_) {
+        holding_ = true;
+        hold_setpoint_ = Setpoint{};
+        hold_setpoint_.position = measured_ ? measured_position_ : quad_.position();
+        hold_setpoint_.yaw = last_setpoint_.yaw;
+      }
+      break;
+    case SupervisorVerdict::nominal:
+      holding_ = false;
+      break;
+  }
+}
+
+void FlightStack::advance(const Setpoint& given, bool received) {
+  supervise(received);
+  const Setpoint& setpoint = holding_ && mode_ == FlightMode::flying ? hold_setpoint_ : given;
   switch (mode_) {
     case FlightMode::landed:
       ++steps_;

@@ -9,6 +9,7 @@
 #include "core/vec.hpp"
 #include "individual/control/attitude_controller.hpp"
 #include "individual/control/position_controller.hpp"
+#include "individual/control/supervisor.hpp"
 #include "vehicle/quadcopter.hpp"
 #include "vehicle/quadcopter_params.hpp"
 #include "vehicle/rotation.hpp"
@@ -60,8 +61,14 @@ class FlightStack {
   // Hovering at `position` with heading `yaw`, rotors at hover speed, controllers reset, clock at `time`.
   void reset_hover(const Vec3& position, double yaw = 0.0, double time = 0.0);
 
-  // Advances exactly 1 ms. No allocation.
+  // Advances exactly 1 ms with a new set-point. No allocation.
   void step(const Setpoint& setpoint);
+  // Advances exactly 1 ms with none (the link to whoever sends set-points is down): the stack flies the
+  // last one it got until the supervisor's watchdog holds it, then lands it.
+  void step_without_setpoint();
+  // The on-board supervisor (watchdog, tumble detection, saturation). What it decides is carried out
+  // here: a hold, a landing (mode landing), or cut motors (mode disarmed).
+  const Supervisor& supervisor() const { return supervisor_; }
 
   VehicleState state() const;
   // The position and velocity the position loop flies on from now: a measurement (vehicle/sensor.hpp)
@@ -73,6 +80,8 @@ class FlightStack {
   }
   // The air around the vehicle (vehicle/wind.hpp), for its drag.
   void set_air_velocity(const Vec3& air) { quad_.set_air_velocity(air); }
+  // A rotor fault (vehicle/quadcopter.hpp).
+  void set_rotor_efficiency(const vehicle::RotorVector& efficiency) { quad_.set_rotor_efficiency(efficiency); }
   double time() const { return static_cast<double>(steps_) * step_seconds + time_origin_; }
 
   // Lands where the vehicle is now: holds x, y, descends at landing_speed to `ground_z`, stops motors.
@@ -90,6 +99,8 @@ class FlightStack {
 
  private:
   void control_step(const Setpoint& setpoint);
+  void advance(const Setpoint& setpoint, bool received);
+  void supervise(bool received);
 
   ControlGains gains_;
   int physics_substeps_ = 1;
@@ -106,6 +117,10 @@ class FlightStack {
   Vec3 landing_point_ = Vec3::Zero();
   double landing_start_z_ = 0.0;
   std::int64_t landing_start_step_ = 0;
+  Supervisor supervisor_;
+  Setpoint last_setpoint_;
+  bool holding_ = false;
+  Setpoint hold_setpoint_;
   bool measured_ = false;
   Vec3 measured_position_ = Vec3::Zero(), measured_velocity_ = Vec3::Zero();
 };

@@ -36,6 +36,8 @@ class PositionController {
   // The acceleration command of the last update, before and after the tilt limit (m/s^2).
   const Vec3& commanded_acceleration() const { return acceleration_; }
   bool tilt_limited() const { return tilt_limited_; }
+  // The last update asked for more collective thrust than max_thrust_fraction allows.
+  bool thrust_limited_high() const { return thrust_high_; }
   const PositionGains& gains() const { return gains_; }
 
  private:
