@@ -38,6 +38,9 @@ struct DemandEntry {
 };
 
 enum class CostKind { squared, travel_time };
+// The distance x in f_i(x): straight lines, or shortest paths around the obstacles (scenario.md,
+// "Geodesic distance").
+enum class DistanceKind { euclidean, geodesic };
 enum class RotorLayout { x, plus };
 
 struct VehicleSpec {
@@ -124,6 +127,7 @@ struct Scenario {
   Grid grid;  // the discretised domain with every blocked cell marked
   std::vector<DemandEntry> demand;
   CostKind cost = CostKind::squared;
+  DistanceKind distance = DistanceKind::euclidean;
   std::vector<VehicleSpec> vehicles;
   VehicleConfig vehicle;
   std::vector<PathSpec> paths;

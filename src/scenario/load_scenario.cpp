@@ -315,12 +315,22 @@ class ScenarioParser {
   }
 
   void parse_cost(const Node& node, Scenario& sc) {
-    r_.keys(node, "cost", {"kind"});
-    const Node& k = r_.require(node, "cost", "kind");
-    std::string kind = r_.string(k, "cost.kind");
-    if (kind == "squared") sc.cost = CostKind::squared;
-    else if (kind == "travel_time") sc.cost = CostKind::travel_time;
-    else r_.fail(k, "cost.kind", fmt::format("'{}' is not a cost kind (squared, travel_time)", kind));
+    r_.keys(node, "cost", {"kind", "distance"});
+    if (!node.find("distance")) r_.require(node, "cost", "kind");
+    if (const Node* k = node.find("kind")) {
+      std::string kind = r_.string(*k, "cost.kind");
+      if (kind == "squared") sc.cost = CostKind::squared;
+      else if (kind == "travel_time") sc.cost = CostKind::travel_time;
+      else r_.fail(*k, "cost.kind", fmt::format("'{}' is not a cost kind (squared, travel_time)", kind));
+    }
+    if (const Node* d = node.find("distance")) {
+      std::string distance = r_.string(*d, "cost.distance");
+      if (distance == "euclidean") sc.distance = DistanceKind::euclidean;
+      else if (distance == "geodesic") sc.distance = DistanceKind::geodesic;
+      else r_.fail(*d, "cost.distance", fmt::format("'{}' is not a distance (euclidean, geodesic)", distance));
+      if (sc.distance == DistanceKind::geodesic && sc.domain.dims != 2)
+        r_.fail(*d, "cost.distance", fmt::format("geodesic needs a 2-D domain (this one has {} dimensions)", sc.domain.dims));
+    }
   }
 
   void parse_vehicle(const Node& node, Scenario& sc) {

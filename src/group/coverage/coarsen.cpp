@@ -17,7 +17,8 @@ CoverageProblem coarsen(const CoverageProblem& fine, int max_cells) {
     cells[k] = g.cells()[k] / factor[k];
     changed = changed || factor[k] > 1;
   }
-  if (!changed) return fine;
+  // A wall thinner than a coarse cell would vanish from the geodesic distance: keep the scenario's grid.
+  if (!changed || fine.distance == DistanceKind::geodesic) return fine;
   CoverageProblem out;
   out.grid = Grid(g.dims(), g.lo(), g.hi(), cells);
   out.cost = fine.cost;

@@ -12,7 +12,8 @@ inline constexpr int kRecoverageCells = 64;
 // The same demand on a grid coarser by an integer factor per dimension (the smallest factor >= cells /
 // max_cells that divides cells): each coarse cell carries the sum of its fine cells' phi, so every level
 // keeps its total rate, and it is blocked only when all of its fine cells are. Returns `fine` unchanged
-// when no dimension has more than max_cells cells.
+// when no dimension has more than max_cells cells, and for the geodesic distance (a wall thinner than
+// a coarse cell would vanish from it).
 CoverageProblem coarsen(const CoverageProblem& fine, int max_cells = kRecoverageCells);
 
 }  // namespace ef::coverage

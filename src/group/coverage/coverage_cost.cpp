@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "group/coverage/detail/check_positions.hpp"
+#include "group/coverage/detail/geodesic_cost.hpp"
 #include "group/coverage/detail/kernel_impl.hpp"
 
 namespace ef::coverage {
@@ -32,7 +33,9 @@ CoverageKernel::Impl::Impl(const CoverageProblem& p, int t) : problem(p), thread
     for (int j = 0; j < cells; ++j)
       centre[static_cast<std::size_t>(d)][static_cast<std::size_t>(j)] = d < dims ? grid.centre_coord(d, j) : 0.0;
   }
-  if (rows) {
+  if (problem.distance == DistanceKind::geodesic) {
+    // No tiles or tree: one propagation per evaluation (detail/geodesic_cost.hpp).
+  } else if (rows) {
     // The row sweep's tiles, about kTaskCells cells each: 64 cells wide in 2-D and 3-D (of widths
     // 32, 64, 128 and 256, 64 ran fastest on bench_coverage: fewer row starts against fewer
     // candidates per row), 512 in 1-D.
@@ -139,6 +142,7 @@ void CoverageKernel::Impl::run_task(int task, const std::vector<Vec3>& p, const 
 
 CoverageEvaluation CoverageKernel::Impl::evaluate(const std::vector<Vec3>& positions,
                                                   ResponsibilityRegions* regions) const {
+  if (problem.distance == DistanceKind::geodesic) return detail::evaluate_geodesic(problem, positions, regions);
   check_positions(problem, positions);
   const std::size_t n = positions.size();
   // Work in a copy whose unused coordinates are exactly 0, as the cell centres are.

@@ -44,6 +44,7 @@ CoverageProblem make_coverage_problem(const Scenario& scenario, std::optional<in
   CoverageProblem problem;
   problem.grid = grid;
   problem.cost = scenario.cost;
+  problem.distance = scenario.distance;
   problem.density.assign(static_cast<std::size_t>(levels), std::vector<double>(grid.size(), 0.0));
   for (const DemandEntry& entry : scenario.demand) {
     if (entry.uavs < 1 || entry.uavs > levels) continue;

@@ -17,6 +17,9 @@ struct CoverageProblem {
   // Zero on blocked cells. Level m counts the m-th closest UAV, so levels() <= number of UAVs.
   std::vector<std::vector<double>> density;
   CostKind cost = CostKind::squared;
+  // The x in f_i(x): the straight distance, or the geodesic one around the blocked cells (2-D only;
+  // the M-th closest is then by geodesic distance, scenario.md "Geodesic distance").
+  DistanceKind distance = DistanceKind::euclidean;
   // speed_i of each UAV for travel_time, f_i(x) = x / speed_i (ERRATA note 7). Empty: all 1.
   std::vector<double> speeds;
 
