@@ -1,7 +1,9 @@
 // The geodesic M-nearest field (geodesic_field.hpp) at the sizes of issue 16: 200 x 200 cells, n = 20,
 // M = 3, with boxes, and 1000 x 1000 cells, n = 100, M = 3, with boxes; against the Euclidean M nearest
-// by brute force over all sources per cell in the same run. Counter ratio: geodesic time / Euclidean
-// time (set on the geodesic runs, from the baseline of the same size timed just before).
+// by brute force over all sources per cell in the same run. Then one evaluation of the coverage cost
+// (J, gradient, masses; travel_time, three uniform levels) with `distance: geodesic` against the
+// Euclidean kernel on the same problem. Counter ratio: geodesic time / Euclidean time (set on the
+// geodesic runs, from the baseline of the same size timed just before).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +13,8 @@
 #include <vector>
 
 #include "core/rng.hpp"
+#include "group/coverage/coverage_cost.hpp"
+#include "group/coverage/coverage_problem.hpp"
 #include "group/coverage/geodesic_field.hpp"
 
 namespace {
@@ -112,6 +116,49 @@ void BM_GeodesicNearest(benchmark::State& state) {
   if (base != euclidean_seconds.end()) state.counters["ratio_to_euclidean"] = (total / runs) / base->second;
 }
 BENCHMARK(BM_GeodesicNearest)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The coverage problem on an instance: three uniform levels, travel_time, equal speeds.
+CoverageProblem cost_problem(const Instance& in, DistanceKind distance) {
+  std::vector<std::vector<double>> weights(3, std::vector<double>(in.grid.size(), 1.0));
+  CoverageProblem p = make_coverage_problem(in.grid, weights, {0.5, 0.3, 0.2}, CostKind::travel_time);
+  p.distance = distance;
+  return p;
+}
+
+std::map<int, double> euclidean_cost_seconds;
+
+void BM_EuclideanCost(benchmark::State& state) {
+  const Instance& in = instance(static_cast<int>(state.range(0)));
+  const CoverageProblem problem = cost_problem(in, DistanceKind::euclidean);
+  const CoverageKernel kernel(problem);
+  double total = 0.0;
+  int runs = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(kernel.evaluate(in.sources).cost);
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++runs;
+  }
+  euclidean_cost_seconds[static_cast<int>(state.range(0))] = total / runs;
+}
+BENCHMARK(BM_EuclideanCost)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_GeodesicCost(benchmark::State& state) {
+  const Instance& in = instance(static_cast<int>(state.range(0)));
+  const CoverageProblem problem = cost_problem(in, DistanceKind::geodesic);
+  const CoverageKernel kernel(problem);
+  double total = 0.0;
+  int runs = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(kernel.evaluate(in.sources).cost);
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++runs;
+  }
+  const auto base = euclidean_cost_seconds.find(static_cast<int>(state.range(0)));
+  if (base != euclidean_cost_seconds.end()) state.counters["ratio_to_euclidean"] = (total / runs) / base->second;
+}
+BENCHMARK(BM_GeodesicCost)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -13,6 +13,7 @@ domain:
     - {min: [18, 4], max: [21, 14]}
     - {min: [8, 18], max: [11, 27]}
     - {min: [16, 20], max: [26, 23]}
+cost: {kind: squared, distance: euclidean}   # geodesic: coverage around the buildings (README)
 demand:
   - {uavs: 1, rate: 0.04, density: uniform}
   - uavs: 2

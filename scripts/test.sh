@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, twice: a Release build, then a Debug build under ASan and UBSan; then the parts
 # that run threads (the coverage kernel, the sweep's pool, the server) under ThreadSanitizer, and each
-# libFuzzer harness for a bounded time (EVENTFLEET_FUZZ_SECONDS, default 30; fuzz/README.md).
+# libFuzzer harness for a bounded time (EVENTFLEET_FUZZ_SECONDS, default 60; fuzz/README.md).
 # Installs what it needs first (scripts/setup.sh); warnings are errors in the gcc builds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,5 +23,5 @@ echo "== tsan: test" >&2
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
   ctest --test-dir build/tsan --output-on-failure --timeout 900 -R '^(coverage|sweep|server|server_foxglove)$'
 echo "== fuzz" >&2
-scripts/fuzz.sh "${EVENTFLEET_FUZZ_SECONDS:-30}"
+scripts/fuzz.sh "${EVENTFLEET_FUZZ_SECONDS:-60}"
 echo "all tests passed (release, asan, tsan, fuzz)" >&2

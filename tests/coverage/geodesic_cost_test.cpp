@@ -12,6 +12,7 @@
 
 #include "core/grid.hpp"
 #include "core/rng.hpp"
+#include "group/coverage/coarsen.hpp"
 #include "group/coverage/coverage_cost.hpp"
 #include "group/coverage/coverage_problem.hpp"
 #include "group/coverage/geodesic_field.hpp"
@@ -289,4 +290,40 @@ TEST(GeodesicCost, WallWithADoorGetsUavsOnBothSidesInProportion) {
   EXPECT_LT(g_across, 0.01);
   EXPECT_GT(e_across, 0.03);
   EXPECT_LT(g_true, e_true) << "the geodesic optimum serves the rooms faster than the Euclidean one";
+}
+
+// The mission's coarse re-coverage grid under the geodesic distance: a coarse cell is blocked where any
+// fine cell is, so the wall stays shut except at its door, and every level keeps its total rate.
+TEST(GeodesicCost, CoarseGridKeepsTheWallAndTheRates) {
+  const Scenario sc = load_scenario(std::string(EVENTFLEET_SOURCE_DIR) + "/scenarios/wall-door.yaml");
+  const CoverageProblem fine = make_coverage_problem(sc);
+  const CoverageProblem coarse = coarsen(fine, 16);
+  EXPECT_EQ(coarse.distance, DistanceKind::geodesic);
+  ASSERT_EQ(coarse.grid.cells()[0], 24);  // a factor 2 at most, not the Euclidean 3
+  ASSERT_EQ(coarse.grid.cells()[1], 12);
+  for (std::size_t j = 0; j < fine.grid.size(); ++j) {
+    if (!fine.grid.blocked(j)) continue;
+    const auto cc = coarse.grid.cell_of(fine.grid.centre(j));
+    ASSERT_TRUE(cc.has_value());
+    EXPECT_TRUE(coarse.grid.blocked(coarse.grid.index((*cc)[0], (*cc)[1]))) << "fine cell " << j;
+  }
+  for (int m = 0; m < fine.levels(); ++m) {
+    double f = 0.0, c = 0.0;
+    for (double v : fine.density[static_cast<std::size_t>(m)]) f += v;
+    for (std::size_t k = 0; k < coarse.grid.size(); ++k) {
+      c += coarse.density[static_cast<std::size_t>(m)][k];
+      if (coarse.grid.blocked(k)) {
+        EXPECT_EQ(coarse.density[static_cast<std::size_t>(m)][k], 0.0) << "coarse cell " << k;
+      }
+    }
+    EXPECT_NEAR(c, f, 1e-12 * f);
+  }
+  // Through the door: from (3, 1) to (9, 1) the way leads over the wall's top at y = 5.
+  const GeodesicField field = geodesic_field(coarse.grid, Vec3(3, 1, 0));
+  const auto target = coarse.grid.cell_of(Vec3(9, 1, 0));
+  ASSERT_TRUE(target.has_value());
+  const double d = field.distance[coarse.grid.index((*target)[0], (*target)[1])];
+  const Vec3 c = coarse.grid.centre(coarse.grid.index((*target)[0], (*target)[1]));
+  EXPECT_GT(d, (Vec3(5.5, 5, 0) - Vec3(3, 1, 0)).norm() + (c - Vec3(6.5, 5, 0)).norm()) << "the wall leaks";
+  EXPECT_LT(d, 1e9);
 }
