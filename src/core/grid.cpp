@@ -65,9 +65,7 @@ void Grid::block_box(const Box& box) {
 }
 
 std::size_t Grid::free_count() const {
-  std::size_t n = 0;
-  for (auto b : blocked_) n += b == 0;
-  return n;
+  return static_cast<std::size_t>(std::count(blocked_.begin(), blocked_.end(), std::uint8_t{0}));
 }
 
 }  // namespace ef

@@ -159,9 +159,24 @@ class ScenarioParser {
   // redrawn while it is too close; when random draws keep failing (the domain is crowded), the free
   // points of a square lattice one separation apart, randomly shifted. Too many to fit even so is an error.
   void draw_starts(const Node& count, Scenario& sc) {
-    std::vector<std::size_t> free_cells;
-    for (std::size_t j = 0; j < sc.grid.size(); ++j)
-      if (!sc.grid.blocked(j)) free_cells.push_back(j);
+    // The k-th free cell in index order, from a count per block of 1024 cells: a list of every free cell
+    // cost 8 bytes a cell (200 MB and seconds for the largest grids, a fuzzer's time-out).
+    constexpr std::size_t kBlock = 1024;
+    std::vector<std::size_t> free_before;  // free cells in the blocks before block b
+    std::size_t free_total = 0;
+    const auto& mask = sc.grid.blocked_mask();
+    for (std::size_t b = 0; b < mask.size(); b += kBlock) {
+      free_before.push_back(free_total);
+      const auto end = mask.begin() + static_cast<std::ptrdiff_t>(std::min(mask.size(), b + kBlock));
+      free_total += static_cast<std::size_t>(std::count(mask.begin() + static_cast<std::ptrdiff_t>(b), end, std::uint8_t{0}));
+    }
+    if (free_total == 0) r_.fail(count, "fleet.count", "the domain has no free cell to start in");
+    auto kth_free = [&](std::size_t k) {
+      const std::size_t b = static_cast<std::size_t>(std::upper_bound(free_before.begin(), free_before.end(), k) - free_before.begin()) - 1;
+      std::size_t left = k - free_before[b];
+      for (std::size_t j = b * kBlock;; ++j)
+        if (!sc.grid.blocked(j) && left-- == 0) return j;
+    };
     Rng rng = Rng(sc.seed).split(0x5741525453ull);  // "STARTS"
     const double separation = sc.vehicle.separation;
     std::vector<Vec3> placed;
@@ -177,7 +192,7 @@ class ScenarioParser {
     for (auto& v : sc.vehicles) {
       bool done = false;
       for (int attempt = 0; attempt < 200 && !done; ++attempt) {
-        const std::size_t cell = free_cells[rng.below(free_cells.size())];
+        const std::size_t cell = kth_free(rng.below(free_total));
         Vec3 c = sc.grid.centre(cell);
         for (int d = 0; d < sc.domain.dims; ++d) c[d] += (rng.uniform() - 0.5) * sc.grid.cell_size(d);
         if (fits(c)) {
@@ -305,10 +320,12 @@ class ScenarioParser {
       total_rate += entry.rate;
       const Node& dn = r_.require(e, dp, "density");
       entry.density = parse_density(dn, dp + ".density", sc);
-      double mass = 0;
-      for (std::size_t j = 0; j < sc.grid.size(); ++j)
-        if (!sc.grid.blocked(j)) mass += entry.density.at(sc.grid.centre(j), sc.domain.dims);
-      if (!(mass > 0)) r_.fail(dn, dp + ".density", "the density is zero on every free cell of the grid");
+      // Some free cell must carry density; the first one found settles it (a uniform density at once,
+      // where summing a grid of millions of cells took seconds: a fuzzer's time-out).
+      bool carries = false;
+      for (std::size_t j = 0; j < sc.grid.size() && !carries; ++j)
+        carries = !sc.grid.blocked(j) && entry.density.at(sc.grid.centre(j), sc.domain.dims) > 0;
+      if (!carries) r_.fail(dn, dp + ".density", "the density is zero on every free cell of the grid");
       sc.demand.push_back(entry);
     }
     if (!(total_rate > 0)) r_.fail(node, "demand", "the total rate must be > 0");
