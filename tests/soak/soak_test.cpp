@@ -41,9 +41,9 @@ name: soak
 seed: 11
 domain: {{bounds: [[0, 50], [0, 50]], cells: [200, 200]}}
 demand:
-  - {{uavs: 1, rate: 0.40, density: uniform}}
-  - {{uavs: 2, rate: 0.20, density: {{gaussians: [{{mean: [15, 35], sigma: [8, 8], weight: 1.0}}]}}}}
-  - {{uavs: 3, rate: 0.066, density: {{gaussians: [{{mean: [35, 15], sigma: [8, 8], weight: 1.0}}]}}}}
+  - {{uavs: 1, rate: 0.384, density: uniform}}
+  - {{uavs: 2, rate: 0.192, density: {{gaussians: [{{mean: [15, 35], sigma: [8, 8], weight: 1.0}}]}}}}
+  - {{uavs: 3, rate: 0.0633, density: {{gaussians: [{{mean: [35, 15], sigma: [8, 8], weight: 1.0}}]}}}}
 service_time: 60
 events: {{poisson: {{until: {}}}}}
 sensing: {{position_noise: 0.005}}
