@@ -46,10 +46,11 @@ void run_coverage(const CoverageArgs& args) {
     std::cout << run.document.dump() << "\n";
     return;
   }
-  std::cout << fmt::format("coverage of {} ({} UAVs, M = {}, {} cells, cost {})\n",
+  std::cout << fmt::format("coverage of {} ({} UAVs, M = {}, {} cells, cost {}{})\n",
                            scenario.name.empty() ? scenario.source : scenario.name, result.positions.size(),
                            problem.levels(), scenario.grid.size(),
-                           scenario.cost == CostKind::squared ? "squared" : "travel_time");
+                           scenario.cost == CostKind::squared ? "squared" : "travel_time",
+                           scenario.distance == DistanceKind::geodesic ? ", geodesic distance" : "");
   std::cout << fmt::format("J = {:.10g} after {} iterations ({}), best of {} start(s): start {}\n", result.cost,
                            result.iterations, result.converged ? "converged" : "not converged", args.request.starts, result.start);
   for (std::size_t i = 0; i < result.positions.size(); ++i) {
