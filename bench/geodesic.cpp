@@ -127,9 +127,10 @@ CoverageProblem cost_problem(const Instance& in, DistanceKind distance) {
 
 std::map<int, double> euclidean_cost_seconds;
 
-void BM_EuclideanCost(benchmark::State& state) {
+// Mean seconds of one kernel evaluation at the instance's sources, over the benchmark's iterations.
+double time_cost(benchmark::State& state, DistanceKind distance) {
   const Instance& in = instance(static_cast<int>(state.range(0)));
-  const CoverageProblem problem = cost_problem(in, DistanceKind::euclidean);
+  const CoverageProblem problem = cost_problem(in, distance);
   const CoverageKernel kernel(problem);
   double total = 0.0;
   int runs = 0;
@@ -139,24 +140,18 @@ void BM_EuclideanCost(benchmark::State& state) {
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++runs;
   }
-  euclidean_cost_seconds[static_cast<int>(state.range(0))] = total / runs;
+  return total / runs;
+}
+
+void BM_EuclideanCost(benchmark::State& state) {
+  euclidean_cost_seconds[static_cast<int>(state.range(0))] = time_cost(state, DistanceKind::euclidean);
 }
 BENCHMARK(BM_EuclideanCost)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_GeodesicCost(benchmark::State& state) {
-  const Instance& in = instance(static_cast<int>(state.range(0)));
-  const CoverageProblem problem = cost_problem(in, DistanceKind::geodesic);
-  const CoverageKernel kernel(problem);
-  double total = 0.0;
-  int runs = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(kernel.evaluate(in.sources).cost);
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++runs;
-  }
+  const double seconds = time_cost(state, DistanceKind::geodesic);
   const auto base = euclidean_cost_seconds.find(static_cast<int>(state.range(0)));
-  if (base != euclidean_cost_seconds.end()) state.counters["ratio_to_euclidean"] = (total / runs) / base->second;
+  if (base != euclidean_cost_seconds.end()) state.counters["ratio_to_euclidean"] = seconds / base->second;
 }
 BENCHMARK(BM_GeodesicCost)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
 
