@@ -649,8 +649,12 @@ Vec3 GeodesicLabels::first_point(std::size_t cell, const GeodesicLabel& label) c
 Vec3 GeodesicLabels::gradient(std::size_t cell, const GeodesicLabel& label) const {
   if (label.source < 0) return Vec3::Zero();
   const Vec3 diff = sources_[static_cast<std::size_t>(label.source)] - first_point(cell, label);
-  const double norm = std::hypot(diff.x(), diff.y());
-  return norm > 0.0 ? Vec3(diff.x() / norm, diff.y() / norm, 0.0) : Vec3::Zero();
+  // A plain square root (the coordinates are domain-sized, far from overflow): std::hypot's care cost
+  // a tenth of a whole coverage evaluation at 200 x 200 cells.
+  const double norm = std::sqrt(diff.x() * diff.x() + diff.y() * diff.y());
+  if (!(norm > 0.0)) return Vec3::Zero();
+  const double inv = 1.0 / norm;
+  return Vec3(diff.x() * inv, diff.y() * inv, 0.0);
 }
 
 GeodesicField geodesic_field(const Grid& grid, const Vec3& source) {
