@@ -128,10 +128,16 @@ CoverageProblem cost_problem(const Instance& in, DistanceKind distance) {
 std::map<int, double> euclidean_cost_seconds;
 
 // Mean seconds of one kernel evaluation at the instance's sources, over the benchmark's iterations.
+// The kernel is built and evaluated once before them: an optimiser evaluates one kernel many times,
+// and the first evaluation, which allocates the geodesic working memory, is reported on its own
+// (counter first_ms).
 double time_cost(benchmark::State& state, DistanceKind distance) {
   const Instance& in = instance(static_cast<int>(state.range(0)));
   const CoverageProblem problem = cost_problem(in, distance);
   const CoverageKernel kernel(problem);
+  const auto first = std::chrono::steady_clock::now();
+  benchmark::DoNotOptimize(kernel.evaluate(in.sources).cost);
+  state.counters["first_ms"] = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - first).count();
   double total = 0.0;
   int runs = 0;
   for (auto _ : state) {

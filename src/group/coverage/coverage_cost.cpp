@@ -142,7 +142,12 @@ void CoverageKernel::Impl::run_task(int task, const std::vector<Vec3>& p, const 
 
 CoverageEvaluation CoverageKernel::Impl::evaluate(const std::vector<Vec3>& positions,
                                                   ResponsibilityRegions* regions) const {
-  if (problem.distance == DistanceKind::geodesic) return detail::evaluate_geodesic(problem, positions, regions);
+  if (problem.distance == DistanceKind::geodesic) {
+    std::unique_lock lock(geodesic_mutex, std::try_to_lock);
+    if (lock.owns_lock()) return detail::evaluate_geodesic(problem, positions, regions, geodesic_workspace);
+    GeodesicWorkspace own;
+    return detail::evaluate_geodesic(problem, positions, regions, own);
+  }
   check_positions(problem, positions);
   const std::size_t n = positions.size();
   // Work in a copy whose unused coordinates are exactly 0, as the cell centres are.
@@ -234,6 +239,10 @@ std::size_t CoverageKernel::working_bytes(std::size_t n_uavs) const {
   // in total per UAV touched, estimated as 8 entries per task).
   bytes += static_cast<std::size_t>(k.threads) * n_uavs * (5 * sizeof(double) + 1 + 3 * sizeof(int));
   bytes += k.tasks.size() * (sizeof(Impl::TaskResult) + 8 * (sizeof(int) + 5 * sizeof(double)));
+  {
+    const std::lock_guard lock(k.geodesic_mutex);
+    bytes += k.geodesic_workspace.bytes();  // after the first geodesic evaluation
+  }
   return bytes;
 }
 

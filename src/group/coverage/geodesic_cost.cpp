@@ -17,14 +17,14 @@
 namespace ef::coverage::detail {
 
 CoverageEvaluation evaluate_geodesic(const CoverageProblem& problem, const std::vector<Vec3>& positions,
-                                     ResponsibilityRegions* regions) {
+                                     ResponsibilityRegions* regions, GeodesicWorkspace& workspace) {
   check_positions(problem, positions);
   const Grid& grid = problem.grid;
   const std::size_t n = positions.size();
   const int M = problem.levels();
   std::vector<Vec3> p(n);
   for (std::size_t i = 0; i < n; ++i) p[i] = project_to_free_space(grid, positions[i]);
-  const GeodesicLabels labels = geodesic_nearest(grid, p, M);
+  const GeodesicLabels& labels = workspace.nearest(grid, p, M);
   const double half_cell = 0.5 * std::min(grid.cell_size(0), grid.cell_size(1));
   const bool squared = problem.cost == CostKind::squared;
 

@@ -25,6 +25,7 @@ constexpr std::uint32_t kNotQueued = 0xffffffffu;
 // propagation would never bring it there; one spare slot per node carries it one cell further.
 constexpr int kSpareSlots = 1;
 constexpr int kClear = -1, kWall = -2, kNotDownstream = -3;  // sight results besides a blocking cell
+constexpr std::uint8_t kUnknown = 0, kSees = 1, kHidden = 2;  // the prefill's sight of a source
 
 // A point in cell units: u = (x - lo_x) / hx, so cell (i, j) is [i, i+1] x [j, j+1]. Visibility is
 // decided here, where every blocked cell is a unit square (an affine map keeps segments and squares).
@@ -46,16 +47,12 @@ bool before(double d, std::int32_t source, const Slot& s) { return d < s.d || (d
 
 class Propagation {
  public:
-  Propagation(const Grid& grid, const std::vector<Vec3>& sources, int per_cell)
-      : nx_(grid.cells()[0]), ny_(grid.cells()[1]), m_(std::min(per_cell + kSpareSlots, static_cast<int>(sources.size()))), per_cell_(per_cell),
-        n_(static_cast<int>(sources.size())),
-        hx_(grid.cell_size(0)), hy_(grid.cell_size(1)), blocked_(grid.blocked_mask().data()) {
-    lo_x_ = grid.lo()[0];
-    lo_y_ = grid.lo()[1];
-    vertex_base_ = n_;
-    cell_base_ = n_ + (nx_ + 1) * (ny_ + 1);
-    for (const Vec3& p : sources) source_uv_.push_back({(p.x() - lo_x_) / hx_, (p.y() - lo_y_) / hy_});
-
+  // What depends on the grid alone: the blocked mask (copied: the grid may go), the convex corners,
+  // the clearance map and the queue's ring. A workspace keeps it between calls on the same grid.
+  explicit Propagation(const Grid& grid)
+      : nx_(grid.cells()[0]), ny_(grid.cells()[1]), hx_(grid.cell_size(0)), hy_(grid.cell_size(1)),
+        lo_x_(grid.lo()[0]), lo_y_(grid.lo()[1]), mask_(grid.blocked_mask().begin(), grid.blocked_mask().end()) {
+    blocked_ = mask_.data();
     corner_of_vertex_.assign(static_cast<std::size_t>((nx_ + 1) * (ny_ + 1)), -1);
     for (int l = 1; l < ny_; ++l)
       for (int k = 1; k < nx_; ++k) {
@@ -65,16 +62,25 @@ class Propagation {
           corner_vertex_.push_back(vertex(k, l));
         }
       }
-    const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
     compute_clearance();
-    cell_slots_.assign(cells * static_cast<std::size_t>(m_), Slot{});
-    corner_slots_.assign(corner_vertex_.size() * static_cast<std::size_t>(m_), Slot{});
-    queued_.assign(cells + corner_vertex_.size(), kNotQueued);
-
+    queued_.assign(static_cast<std::size_t>(cells()) + corner_vertex_.size(), kNotQueued);
     // Offers reach at most one cell diagonal past the offering node's bucket (docs/coverage.md).
     bucket_width_ = 0.25 * std::min(hx_, hy_);
     const double diagonal = std::sqrt(hx_ * hx_ + hy_ * hy_);
     ring_.resize(std::bit_ceil(static_cast<std::size_t>(std::ceil(diagonal / bucket_width_)) + 4));
+  }
+
+  std::size_t bytes() const {
+    return mask_.capacity() + clearance_.capacity() + final_.capacity() + corner_of_vertex_.capacity() * 4 +
+           corner_vertex_.capacity() * 4 + (cell_slots_.capacity() + corner_slots_.capacity()) * sizeof(Slot) +
+           queued_.capacity() * 4;
+  }
+
+  // Whether this propagation was built for `grid` (same cells, extent and blocked cells).
+  bool built_for(const Grid& grid) const {
+    return grid.dims() == 2 && grid.cells()[0] == nx_ && grid.cells()[1] == ny_ && grid.cell_size(0) == hx_ &&
+           grid.cell_size(1) == hy_ && grid.lo()[0] == lo_x_ && grid.lo()[1] == lo_y_ &&
+           std::equal(mask_.begin(), mask_.end(), grid.blocked_mask().begin(), grid.blocked_mask().end());
   }
 
   // Chebyshev distance (in cells, capped) from each cell to the nearest blocked cell: two chamfer passes.
@@ -107,7 +113,86 @@ class Propagation {
       }
   }
 
-  void run() {
+  // The radius (cell units) of the smallest disc about the centre of cells [a0, a1) x [b0, b1) that
+  // holds all their centres.
+  static double centre_radius(int a0, int a1, int b0, int b1) {
+    const double hu = 0.5 * (a1 - a0 - 1), hv = 0.5 * (b1 - b0 - 1);
+    return std::sqrt(hu * hu + hv * hv);
+  }
+
+  // The pair rule of `sees` for a cell's sight of r: far enough from r, the cell (i, j) sees r when
+  // the one or two cells that the ray from r crosses just before it do (`seen`, for cells nearer r);
+  // a diagonal step also needs the vertex it passes not to be a pinch. False: not proven.
+  template <class Seen>
+  bool sight_from_parents(int i, int j, Uv r, Seen&& seen) const {
+    const double du = i + 0.5 - r.u, dv = j + 0.5 - r.v, adu = std::abs(du), adv = std::abs(dv);
+    if (adu <= 1.0 && adv <= 1.0) return false;
+    const int sx = du > 0 ? 1 : (du < 0 ? -1 : 0), sy = dv > 0 ? 1 : (dv < 0 ? -1 : 0);
+    if (adv >= adu) {
+      if (sx == 0) return seen(i, j - sy);
+      if (adu == adv) return seen(i - sx, j - sy) && !(blocked(i - sx, j) && blocked(i, j - sy));
+      return seen(i - sx, j - sy) && seen(i, j - sy);
+    }
+    if (sy == 0) return seen(i - sx, j);
+    return seen(i - sx, j) && seen(i - sx, j - sy);
+  }
+
+  // Whether s sees every point of the disc of radius R (cell units) about o, proven by the clearance
+  // map alone (false: not proven). The hull of s and the disc lies within R (1 - t / L) of the segment
+  // o -> s at the distance t from o (L = |s - o|), and every point within rho of a point p lies in a
+  // cell at most floor(rho) + 1 from p's cell (Chebyshev). So walking from o (where obstacles are
+  // likelier to be met), a step delta from p at t is safe when R (1 - t / L) + delta + 1 < clearance(p):
+  // no blocked cell, hence no blocked square and no touching pair, lies in the hull, and every segment
+  // from s into the disc is clear.
+  bool hull_clear(Uv s, Uv o, double R) const {
+    const double du = s.u - o.u, dv = s.v - o.v, L = std::sqrt(du * du + dv * dv);
+    double t = 0.0;
+    for (;;) {
+      const double f = L > 0.0 ? t / L : 1.0;
+      const int i = std::clamp(static_cast<int>(std::floor(o.u + du * f)), 0, nx_ - 1);
+      const int j = std::clamp(static_cast<int>(std::floor(o.v + dv * f)), 0, ny_ - 1);
+      const double step = clearance_[static_cast<std::size_t>(cell(i, j))] - 2.0 - R * (1.0 - f);
+      if (step < 0.5) return false;  // (a floor on the step: no Zeno walk)
+      if (t + step >= L) return true;
+      t += step;
+    }
+  }
+
+  // Whether the segment a -> b crosses the open interior of the blocked square of cell `c` (then b
+  // does not see a), with a margin: a segment that only grazes it is left to the exact test.
+  bool crosses_square(Uv a, Uv b, int c) const {
+    const double lo_u = c % nx_, lo_v = c / nx_;
+    double t0 = 0.0, t1 = 1.0;
+    const auto clip = [&](double from, double delta, double lo) {
+      if (delta == 0.0) return from > lo && from < lo + 1.0;
+      double ta = (lo - from) / delta, tb = (lo + 1.0 - from) / delta;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      return true;
+    };
+    if (!clip(a.u, b.u - a.u, lo_u) || !clip(a.v, b.v - a.v, lo_v)) return false;
+    return t1 - t0 > 1e-9;
+  }
+
+  // One propagation from `sources`, keeping per_cell labels per cell. The slot arrays are kept from
+  // the last call when their size is the same: prefill rewrites every free cell's slots, blocked cells'
+  // are never written, and the queue is empty after every run.
+  void run(const std::vector<Vec3>& sources, int per_cell) {
+    n_ = static_cast<int>(sources.size());
+    per_cell_ = per_cell;
+    vertex_base_ = n_;
+    cell_base_ = n_ + (nx_ + 1) * (ny_ + 1);
+    source_uv_.clear();
+    for (const Vec3& p : sources) source_uv_.push_back({(p.x() - lo_x_) / hx_, (p.y() - lo_y_) / hy_});
+    const int m = std::min(per_cell + kSpareSlots, n_);
+    const std::size_t slots = static_cast<std::size_t>(cells()) * static_cast<std::size_t>(m);
+    if (m != m_ || cell_slots_.size() != slots) cell_slots_.assign(slots, Slot{});
+    m_ = m;
+    corner_slots_.assign(corner_vertex_.size() * static_cast<std::size_t>(m_), Slot{});
+    current_ = 0;
+    pending_ = 0;
+    prefill();
     for (int i = 0; i < n_; ++i) seed(i);
     std::uint32_t current = 0;
     while (pending_ > 0) {
@@ -131,14 +216,162 @@ class Propagation {
     }
   }
 
+  // Every cell's M + 1 Euclidean-nearest sources (ties by index), found tile by tile. The labels of
+  // those the cell sees are exact: no path is shorter than the straight line, so a visible source's
+  // geodesic distance is its Euclidean one, and every source geodesically nearer is Euclidean-nearer,
+  // hence among them and visible too. A cell that sees all M + 1 is final (`final_`); in the others the
+  // occluded ones are left to the propagation. Only the direct labels that can still tell a neighbour
+  // something are queued: those by an obstacle (its corners need them) and those beside a cell that is
+  // not final and lacks them. Labels deep in open space, most of them, are never processed.
+  void prefill() {
+    // Tile by tile: first every cell's M + 1 nearest among the tile's candidates, then sight, source by
+    // source, proven for the whole tile at once where the open space allows (hull_clear), else cell
+    // by cell moving away from the source so that the pair rule (sight_from_parents) can use the
+    // cells nearer to it, else by the square that hid the source from the last cell, else by a walk.
+    constexpr int kTile = 16;
+    final_.assign(static_cast<std::size_t>(cells()), 0);
+    std::vector<double> from_centre(static_cast<std::size_t>(n_));
+    std::vector<double> kth(static_cast<std::size_t>(n_));
+    std::vector<std::int32_t> candidates;
+    std::vector<char> tile_sees;
+    std::vector<std::pair<double, int>> best(static_cast<std::size_t>(m_));  // (distance, candidate)
+    std::vector<std::pair<double, int>> ranked;  // per tile cell, its m_ entries of `best`
+    std::vector<std::uint8_t> sight;             // per (tile cell, candidate): kUnknown, kSees, kHidden
+    std::vector<int> rows, cols;
+    for (int j0 = 0; j0 < ny_; j0 += kTile)
+      for (int i0 = 0; i0 < nx_; i0 += kTile) {
+        const int i1 = std::min(i0 + kTile, nx_), j1 = std::min(j0 + kTile, ny_), w = i1 - i0;
+        const auto local = [&](int i, int j) { return static_cast<std::size_t>((j - j0) * w + (i - i0)); };
+        // A source among the k nearest of a cell x of the tile lies within d_k(o) + 2 r of the tile's
+        // centre o, r the largest |x - o|: d_k(x) <= d_k(o) + r and |o - s| <= |x - s| + r.
+        const Uv o{0.5 * (i0 + i1), 0.5 * (j0 + j1)};
+        const double r = metric(o, {i0 + 0.5, j0 + 0.5});
+        for (int i = 0; i < n_; ++i) from_centre[static_cast<std::size_t>(i)] = metric(o, source_uv_[static_cast<std::size_t>(i)]);
+        kth = from_centre;
+        std::nth_element(kth.begin(), kth.begin() + (m_ - 1), kth.end());
+        const double bound = (kth[static_cast<std::size_t>(m_ - 1)] + 2.0 * r) * (1.0 + 1e-12) + 1e-12;
+        candidates.clear();
+        for (int i = 0; i < n_; ++i)
+          if (from_centre[static_cast<std::size_t>(i)] <= bound) candidates.push_back(i);
+        const std::size_t nc = candidates.size();
+        ranked.assign(static_cast<std::size_t>(w * (j1 - j0) * m_), {kInf, -1});
+        sight.assign(static_cast<std::size_t>(w * (j1 - j0)) * nc, kUnknown);
+        for (int j = j0; j < j1; ++j)
+          for (int i = i0; i < i1; ++i) {
+            if (blocked(i, j)) continue;
+            const Uv c{i + 0.5, j + 0.5};
+            // Ranked by squared distance (no square root per candidate), ties by index; then the
+            // M + 1 taken, by (distance, index) as the slots are ordered.
+            std::fill(best.begin(), best.end(), std::pair<double, int>(kInf, -1));
+            for (std::size_t k = 0; k < nc; ++k) {  // index order: a tie keeps the lower index first
+              const Uv q = source_uv_[static_cast<std::size_t>(candidates[k])];
+              const double x = (q.u - c.u) * hx_, y = (q.v - c.v) * hy_, d2 = x * x + y * y;
+              if (!(d2 < best.back().first)) continue;
+              int at = m_ - 1;
+              while (at > 0 && d2 < best[static_cast<std::size_t>(at - 1)].first) {
+                best[static_cast<std::size_t>(at)] = best[static_cast<std::size_t>(at - 1)];
+                --at;
+              }
+              best[static_cast<std::size_t>(at)] = {d2, static_cast<int>(k)};
+            }
+            for (auto& [d, k] : best) d = std::sqrt(d);  // as metric() computes it
+            for (int a = 1; a < m_; ++a)  // a rounding tie of the roots goes by index
+              for (int b = a; b > 0 && best[static_cast<std::size_t>(b)].first == best[static_cast<std::size_t>(b - 1)].first &&
+                              candidates[static_cast<std::size_t>(best[static_cast<std::size_t>(b)].second)] <
+                                  candidates[static_cast<std::size_t>(best[static_cast<std::size_t>(b - 1)].second)];
+                   --b)
+                std::swap(best[static_cast<std::size_t>(b)], best[static_cast<std::size_t>(b - 1)]);
+            std::copy(best.begin(), best.end(), ranked.begin() + static_cast<std::ptrdiff_t>(local(i, j) * static_cast<std::size_t>(m_)));
+          }
+        tile_sees.assign(nc, 0);
+        for (std::size_t k = 0; k < nc; ++k) {
+          const Uv q = source_uv_[static_cast<std::size_t>(candidates[k])];
+          tile_sees[k] = hull_clear(q, o, centre_radius(i0, i1, j0, j1));
+          if (tile_sees[k]) continue;
+          // Rows and columns by their distance from the source: a cell's parents come before it.
+          rows.clear();
+          cols.clear();
+          for (int j = j0; j < j1; ++j) rows.push_back(j);
+          for (int i = i0; i < i1; ++i) cols.push_back(i);
+          std::sort(rows.begin(), rows.end(), [&](int a, int b) { return std::abs(a + 0.5 - q.v) < std::abs(b + 0.5 - q.v); });
+          std::sort(cols.begin(), cols.end(), [&](int a, int b) { return std::abs(a + 0.5 - q.u) < std::abs(b + 0.5 - q.u); });
+          int hid = -1;  // the square that hid the source from the last hidden cell
+          for (const int j : rows)
+            for (const int i : cols) {
+              if (blocked(i, j)) continue;
+              const std::size_t at = local(i, j);
+              bool listed = false;
+              for (int a = 0; a < m_; ++a) listed |= ranked[at * static_cast<std::size_t>(m_) + static_cast<std::size_t>(a)].second == static_cast<int>(k);
+              if (!listed) continue;
+              const Uv c{i + 0.5, j + 0.5};
+              std::uint8_t result = sight_from_parents(i, j, q, [&](int x, int y) {
+                return x >= i0 && x < i1 && y >= j0 && y < j1 && sight[local(x, y) * nc + k] == kSees;
+              }) ? kSees : kUnknown;
+              if (result == kUnknown && hid >= 0 && crosses_square(q, c, hid)) result = kHidden;
+              if (result == kUnknown) {
+                const int b = blocker(q, c);
+                result = b == kClear ? kSees : kHidden;
+                if (b >= 0) hid = b;
+              }
+              sight[at * nc + k] = result;
+            }
+        }
+        for (int j = j0; j < j1; ++j)
+          for (int i = i0; i < i1; ++i) {
+            if (blocked(i, j)) continue;
+            const std::size_t at = local(i, j);
+            Slot* slots = slots_of_cell(cell(i, j));
+            int filled = 0;
+            for (int a = 0; a < m_; ++a) {
+              const auto [d, k] = ranked[at * static_cast<std::size_t>(m_) + static_cast<std::size_t>(a)];
+              const std::int32_t s = candidates[static_cast<std::size_t>(k)];
+              if (tile_sees[static_cast<std::size_t>(k)] || sight[at * nc + static_cast<std::size_t>(k)] == kSees)
+                slots[filled++] = Slot{d, 0.0, s, s, kSelf, false};
+            }
+            std::fill(slots + filled, slots + m_, Slot{});
+            final_[static_cast<std::size_t>(cell(i, j))] = filled == m_;
+          }
+      }
+    // Which direct labels to queue. Blocked cells count as final here (they never take a label).
+    for (int c = 0; c < cells(); ++c)
+      if (blocked_[static_cast<std::size_t>(c)]) final_[static_cast<std::size_t>(c)] = 1;
+    for (int j = 0; j < ny_; ++j) {
+      const int j_lo = std::max(j - 1, 0), j_hi = std::min(j + 1, ny_ - 1);
+      for (int i = 0; i < nx_; ++i) {
+        const int c = cell(i, j);
+        if (blocked_[static_cast<std::size_t>(c)]) continue;
+        const int i_lo = std::max(i - 1, 0), i_hi = std::min(i + 1, nx_ - 1);
+        const bool near_obstacle = clearance_[static_cast<std::size_t>(c)] < 2;
+        bool beside_open = false;  // a free neighbour that is not final
+        for (int y = j_lo; y <= j_hi; ++y)
+          for (int x = i_lo; x <= i_hi; ++x) beside_open |= final_[static_cast<std::size_t>(cell(x, y))] == 0;
+        if (!near_obstacle && !beside_open) continue;
+        Slot* slots = slots_of_cell(c);
+        for (int k = 0; k < m_ && slots[k].source >= 0; ++k) {
+          bool useful = near_obstacle;
+          for (int y = j_lo; y <= j_hi && !useful; ++y)
+            for (int x = i_lo; x <= i_hi && !useful; ++x)
+              useful = !final_[static_cast<std::size_t>(cell(x, y))] && !holds(x, y, slots[k].source, slots[k].source);
+          if (!useful) continue;
+          slots[k].dirty = true;
+          push(c, slots[k].d);
+        }
+      }
+    }
+  }
+
   void write(std::vector<GeodesicLabel>& out) const {
     const std::size_t cells = cell_slots_.size() / static_cast<std::size_t>(m_), keep = static_cast<std::size_t>(per_cell_);
-    out.assign(cells * keep, GeodesicLabel{});
-    for (std::size_t c = 0; c < cells; ++c)
-      for (std::size_t k = 0; k < std::min(keep, static_cast<std::size_t>(m_)); ++k) {
+    out.resize(cells * keep);  // every entry is written below: no zeroing first
+    const std::size_t kept = std::min(keep, static_cast<std::size_t>(m_));
+    for (std::size_t c = 0; c < cells; ++c) {
+      GeodesicLabel* o = out.data() + c * keep;
+      for (std::size_t k = 0; k < kept; ++k) {
         const Slot& s = cell_slots_[c * static_cast<std::size_t>(m_) + k];
-        if (s.source >= 0) out[c * keep + k] = {s.d, s.source, s.first_hop};
+        o[k] = s.source >= 0 ? GeodesicLabel{s.d, s.source, s.first_hop} : GeodesicLabel{};
       }
+      std::fill(o + kept, o + keep, GeodesicLabel{});
+    }
   }
 
  private:
@@ -531,9 +764,11 @@ class Propagation {
     }
   }
 
-  int nx_, ny_, m_, per_cell_, n_;  // m_: slots kept while propagating, per_cell_ of them returned
-  double hx_, hy_, lo_x_ = 0, lo_y_ = 0;
-  const std::uint8_t* blocked_;
+  int nx_, ny_;
+  int m_ = 0, per_cell_ = 0, n_ = 0;  // m_: slots kept while propagating, per_cell_ of them returned
+  double hx_, hy_, lo_x_, lo_y_;
+  std::vector<std::uint8_t> mask_;
+  const std::uint8_t* blocked_ = nullptr;
   std::int32_t vertex_base_ = 0, cell_base_ = 0;
   std::vector<Uv> source_uv_;
   // The per-cell arrays are read at scattered places (one wavefront per source): huge pages spare
@@ -559,6 +794,7 @@ class Propagation {
   template <class T>
   using Cells = std::vector<T, CellAllocator<T>>;
   Cells<std::uint8_t> clearance_;
+  Cells<std::uint8_t> final_;  // per cell: its M + 1 Euclidean-nearest sources all visible (prefill)
   Cells<std::int32_t> corner_of_vertex_;
   std::vector<std::int32_t> corner_vertex_;
   Cells<Slot> cell_slots_;
@@ -606,9 +842,18 @@ void check_input(const Grid& grid, const std::vector<Vec3>& sources, int per_cel
 
 }  // namespace
 
-GeodesicLabels geodesic_nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell) {
+struct GeodesicWorkspace::State {
+  std::unique_ptr<Propagation> propagation;  // for the grid of the last call
+  GeodesicLabels labels;
+};
+
+GeodesicWorkspace::GeodesicWorkspace() : state_(std::make_unique<State>()) {}
+GeodesicWorkspace::~GeodesicWorkspace() = default;
+GeodesicWorkspace::GeodesicWorkspace(GeodesicWorkspace&&) noexcept = default;
+GeodesicWorkspace& GeodesicWorkspace::operator=(GeodesicWorkspace&&) noexcept = default;
+
+void GeodesicWorkspace::fill(const Grid& grid, const std::vector<Vec3>& sources, int per_cell, GeodesicLabels& out) {
   check_input(grid, sources, per_cell);
-  GeodesicLabels out;
   out.per_cell_ = per_cell;
   out.nx_ = grid.cells()[0];
   out.ny_ = grid.cells()[1];
@@ -619,11 +864,28 @@ GeodesicLabels geodesic_nearest(const Grid& grid, const std::vector<Vec3>& sourc
   out.sources_ = sources;
   if (sources.empty()) {
     out.labels_.assign(grid.size() * static_cast<std::size_t>(per_cell), GeodesicLabel{});
-    return out;
+    return;
   }
-  Propagation propagation(grid, sources, per_cell);
-  propagation.run();
-  propagation.write(out.labels_);
+  if (!state_->propagation || !state_->propagation->built_for(grid)) {
+    state_->propagation.reset();  // the old buffers go before the new ones come
+    state_->propagation = std::make_unique<Propagation>(grid);
+  }
+  state_->propagation->run(sources, per_cell);
+  state_->propagation->write(out.labels_);
+}
+
+const GeodesicLabels& GeodesicWorkspace::nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell) {
+  fill(grid, sources, per_cell, state_->labels);
+  return state_->labels;
+}
+
+std::size_t GeodesicWorkspace::bytes() const {
+  return state_->labels.bytes() + (state_->propagation ? state_->propagation->bytes() : 0);
+}
+
+GeodesicLabels geodesic_nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell) {
+  GeodesicLabels out;
+  GeodesicWorkspace().fill(grid, sources, per_cell, out);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -38,12 +39,33 @@ class GeodesicLabels {
   std::size_t bytes() const { return labels_.capacity() * sizeof(GeodesicLabel); }
 
  private:
-  friend GeodesicLabels geodesic_nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell);
+  friend class GeodesicWorkspace;
   int per_cell_ = 0;
   int nx_ = 0, ny_ = 0;
   double lo_x_ = 0, lo_y_ = 0, hx_ = 1, hy_ = 1;
   std::vector<Vec3> sources_;
   std::vector<GeodesicLabel> labels_;
+};
+
+// The propagation's working memory and what it derives from the grid alone (the clearance map, the
+// convex corners), kept from one call to the next while the grid stays the same: the coverage kernel
+// evaluates many positions on one grid, and on a large one allocating (and zeroing) the slots anew
+// took as long as the propagation itself. One thread at a time.
+class GeodesicWorkspace {
+ public:
+  GeodesicWorkspace();
+  ~GeodesicWorkspace();
+  GeodesicWorkspace(GeodesicWorkspace&&) noexcept;
+  GeodesicWorkspace& operator=(GeodesicWorkspace&&) noexcept;
+  // As geodesic_nearest below; the result lives in the workspace until its next call.
+  const GeodesicLabels& nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell);
+  std::size_t bytes() const;
+
+ private:
+  friend GeodesicLabels geodesic_nearest(const Grid& grid, const std::vector<Vec3>& sources, int per_cell);
+  void fill(const Grid& grid, const std::vector<Vec3>& sources, int per_cell, GeodesicLabels& out);
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 // Distance from one source to every cell centre and its gradient w.r.t. the source (+infinity and

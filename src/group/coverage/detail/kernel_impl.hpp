@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/vec.hpp"
@@ -12,6 +14,7 @@
 #include "group/coverage/coverage_problem.hpp"
 #include "group/coverage/detail/huge_page_allocator.hpp"
 #include "group/coverage/detail/neumaier.hpp"
+#include "group/coverage/geodesic_field.hpp"
 
 namespace ef::coverage {
 
@@ -59,6 +62,10 @@ struct CoverageKernel::Impl {
   std::vector<std::size_t> task_slot;  // first slot of each task
   std::vector<std::size_t> task_row;   // first entry in row_has_mass of each task
   std::vector<char> row_has_mass;      // per tile row: whether any level has mass on it
+  // Geodesic distance: the propagation's buffers, kept between evaluations. A second thread that finds
+  // them busy works in its own.
+  mutable std::mutex geodesic_mutex;
+  mutable GeodesicWorkspace geodesic_workspace;
 
   struct Scratch {
     std::vector<double> acc;  // per UAV: gx, gy, gz, step scale, mass
