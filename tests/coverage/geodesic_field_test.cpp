@@ -91,6 +91,123 @@ TEST(GeodesicField, MatchesExactVisibilityGraphOnRandomMaps) {
               compared, maps, worst, worst_cost);
 }
 
+namespace {
+
+// Shortest 8-connected grid paths (straight steps the cell size, diagonal ones its diagonal, no corner
+// cutting) from the source point through its own cell's centre: feasible paths, so an upper bound on
+// the exact geodesic distance to every cell centre.
+std::vector<double> grid_path_bound(const Grid& grid, const Vec3& source) {
+  const int nx = grid.cells()[0], ny = grid.cells()[1];
+  const double hx = grid.cell_size(0), hy = grid.cell_size(1), hd = std::hypot(hx, hy);
+  std::vector<double> dist(grid.size(), kInf);
+  const auto start = grid.cell_of(source);
+  const std::size_t s = grid.index((*start)[0], (*start)[1]);
+  dist[s] = (source - grid.centre(s)).norm();
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  heap.push({dist[s], s});
+  const auto free_at = [&](int i, int j) { return i >= 0 && j >= 0 && i < nx && j < ny && !grid.blocked(grid.index(i, j)); };
+  while (!heap.empty()) {
+    const auto [d, c] = heap.top();
+    heap.pop();
+    if (d > dist[c]) continue;
+    const int i = static_cast<int>(c % static_cast<std::size_t>(nx)), j = static_cast<int>(c / static_cast<std::size_t>(nx));
+    for (int ey = -1; ey <= 1; ++ey)
+      for (int ex = -1; ex <= 1; ++ex) {
+        if ((ex == 0 && ey == 0) || !free_at(i + ex, j + ey)) continue;
+        if (ex != 0 && ey != 0 && (!free_at(i + ex, j) || !free_at(i, j + ey))) continue;
+        const double step = ex == 0 ? hy : (ey == 0 ? hx : hd);
+        const std::size_t to = grid.index(i + ex, j + ey);
+        if (d + step < dist[to]) {
+          dist[to] = d + step;
+          heap.push({dist[to], to});
+        }
+      }
+  }
+  return dist;
+}
+
+}  // namespace
+
+// Maps of 150 to 200 cells a side, where the propagation's shortcuts (cells labelled at once from the
+// Euclidean nearest they see, sight proven for whole tiles) carry most of the work, against bounds
+// that need no exact reference: no label below the straight line or above 1 + kBound times a feasible
+// grid path, exact sight (Sight, the reference's segment test) for every label that claims the source
+// sees the cell, and the Euclidean nearest, exactly, wherever a cell sees them.
+TEST(GeodesicField, LargeMapsKeepTheBoundsAndTheExactSight) {
+  for (int map = 0; map < 3; ++map) {
+    const std::uint64_t seed = 7100 + static_cast<std::uint64_t>(map);
+    std::string trace = "map seed ";
+    trace += std::to_string(seed);
+    SCOPED_TRACE(trace);
+    Rng rng(seed);
+    const int nx = 150 + static_cast<int>(rng.below(51)), ny = 150 + static_cast<int>(rng.below(51));
+    Grid grid(2, {0, 0, 0}, {rng.uniform(5.0, 12.0), rng.uniform(5.0, 12.0), 0}, {nx, ny, 1});
+    const int boxes = 8 + static_cast<int>(rng.below(20));
+    for (int b = 0; b < boxes; ++b) {
+      const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(nx))), j = static_cast<int>(rng.below(static_cast<std::uint64_t>(ny)));
+      const int w = 1 + static_cast<int>(rng.below(25)), h = 1 + static_cast<int>(rng.below(25));
+      for (int y = j; y < std::min(j + h, ny); ++y)
+        for (int x = i; x < std::min(i + w, nx); ++x) grid.set_blocked(grid.index(x, y), true);
+    }
+    for (int p = 0; p < 20; ++p) {  // squares touching only at a corner
+      const int i = static_cast<int>(rng.below(static_cast<std::uint64_t>(nx - 1))), j = static_cast<int>(rng.below(static_cast<std::uint64_t>(ny - 1)));
+      grid.set_blocked(grid.index(i, j), true);
+      grid.set_blocked(grid.index(i + 1, j + 1), true);
+    }
+    const int n = 6 + static_cast<int>(rng.below(25)), per_cell = 3;
+    std::vector<Vec3> sources;
+    for (int i = 0; i < n; ++i) sources.push_back(random_free_point(grid, rng));
+    const GeodesicLabels labels = geodesic_nearest(grid, sources, per_cell);
+    const Sight sight(grid);
+    std::vector<std::vector<double>> bound;
+    for (const Vec3& p : sources) bound.push_back(grid_path_bound(grid, p));
+
+    std::size_t direct = 0, sight_checked = 0, euclid_checked = 0;
+    for (std::size_t c = 0; c < grid.size(); ++c) {
+      if (grid.blocked(c)) continue;
+      const auto got = labels.at(c);
+      std::vector<double> upper;  // the grid-path bounds, sorted: the m-th label is at most the m-th
+      for (int i = 0; i < n; ++i) upper.push_back(bound[static_cast<std::size_t>(i)][c]);
+      std::sort(upper.begin(), upper.end());
+      for (int k = 0; k < per_cell; ++k) {
+        const GeodesicLabel& label = got[static_cast<std::size_t>(k)];
+        if (upper[static_cast<std::size_t>(k)] == kInf) continue;  // fewer than k + 1 sources reach it
+        ASSERT_GE(label.source, 0) << "cell " << c << " rank " << k << " is reachable but has no label";
+        const Vec3& p = sources[static_cast<std::size_t>(label.source)];
+        const double straight = (p - grid.centre(c)).norm();
+        EXPECT_GE(label.distance, straight * (1.0 - 1e-12)) << "cell " << c << " rank " << k;
+        EXPECT_LE(label.distance, upper[static_cast<std::size_t>(k)] * (1.0 + kBound)) << "cell " << c << " rank " << k;
+        if (label.first_hop != -1) continue;
+        ++direct;
+        // A label that says the source sees the cell: check it exactly on every 7th.
+        if ((c + static_cast<std::size_t>(k)) % 7 != 0) continue;
+        ++sight_checked;
+        EXPECT_TRUE(sight.sight(sight.to_cells(p), sight.centre(c))) << "cell " << c << " source " << label.source;
+        EXPECT_NEAR(label.distance, straight, 1e-12 * (1.0 + straight)) << "cell " << c;
+      }
+      // On every 11th cell: if it sees its per_cell Euclidean-nearest sources, they are its labels.
+      if (c % 11 != 0) continue;
+      std::vector<std::pair<double, int>> ranked;
+      for (int i = 0; i < n; ++i) ranked.emplace_back((sources[static_cast<std::size_t>(i)] - grid.centre(c)).norm(), i);
+      std::sort(ranked.begin(), ranked.end());
+      bool sees_all = true;
+      for (int k = 0; k < per_cell && sees_all; ++k)
+        sees_all = sight.sight(sight.to_cells(sources[static_cast<std::size_t>(ranked[static_cast<std::size_t>(k)].second)]), sight.centre(c));
+      if (!sees_all) continue;
+      ++euclid_checked;
+      for (int k = 0; k < per_cell; ++k) {
+        EXPECT_EQ(got[static_cast<std::size_t>(k)].source, ranked[static_cast<std::size_t>(k)].second) << "cell " << c << " rank " << k;
+        EXPECT_NEAR(got[static_cast<std::size_t>(k)].distance, ranked[static_cast<std::size_t>(k)].first, 1e-12 * (1.0 + ranked[static_cast<std::size_t>(k)].first));
+      }
+    }
+    std::printf("large map %d x %d, %d sources, %d boxes: %zu direct labels, %zu checked by exact sight, %zu cells checked against the Euclidean nearest\n",
+                nx, ny, n, boxes, direct, sight_checked, euclid_checked);
+    EXPECT_GT(sight_checked, 1000u);
+    EXPECT_GT(euclid_checked, 500u);
+  }
+}
+
 TEST(GeodesicField, EqualsEuclideanWithoutObstacles) {
   Rng rng(17);
   for (int rep = 0; rep < 4; ++rep) {

@@ -22,76 +22,18 @@ struct Pt {
   double u, v;  // cell units: cell (i, j) is [i, i+1] x [j, j+1]
 };
 
-// The exact geodesic distance by brute force, independent of the module's method.
-class Reference {
+// Exact sight between two points in cell units on a grid's blocked squares (no precomputation): the
+// part of the reference that large maps can afford.
+class Sight {
  public:
-  explicit Reference(const Grid& grid)
-      : g_(grid), nx_(grid.cells()[0]), ny_(grid.cells()[1]), hx_(grid.cell_size(0)), hy_(grid.cell_size(1)) {
-    // Nodes: every corner of every blocked square (convex or not; the sight test sorts them out), except
-    // where two blocked squares touch only at that corner: a path may not pass there.
-    std::vector<char> seen(static_cast<std::size_t>((nx_ + 1) * (ny_ + 1)), 0);
-    for (int j = 0; j < ny_; ++j)
-      for (int i = 0; i < nx_; ++i)
-        if (blocked(i, j))
-          for (int l = j; l <= j + 1; ++l)
-            for (int k = i; k <= i + 1; ++k)
-              if (!seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] && !pinch(k, l)) {
-                seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] = 1;
-                corners_.push_back({static_cast<double>(k), static_cast<double>(l)});
-              }
-    const std::size_t nc = corners_.size();
-    corner_sight_.assign(nc * nc, 0);
-    for (std::size_t a = 0; a < nc; ++a)
-      for (std::size_t b = a + 1; b < nc; ++b)
-        corner_sight_[a * nc + b] = corner_sight_[b * nc + a] = sight(corners_[a], corners_[b]);
-    cell_sight_.assign(grid.size() * nc, 0);
-    for (std::size_t c = 0; c < grid.size(); ++c)
-      if (!grid.blocked(c))
-        for (std::size_t a = 0; a < nc; ++a) cell_sight_[c * nc + a] = sight(centre(c), corners_[a]);
-  }
+  explicit Sight(const Grid& grid)
+      : g_(grid), nx_(grid.cells()[0]), ny_(grid.cells()[1]), hx_(grid.cell_size(0)), hy_(grid.cell_size(1)) {}
 
   Pt to_cells(const Vec3& p) const { return {(p.x() - g_.lo()[0]) / hx_, (p.y() - g_.lo()[1]) / hy_}; }
   Pt centre(std::size_t c) const {
     return {static_cast<double>(c % static_cast<std::size_t>(nx_)) + 0.5, static_cast<double>(c / static_cast<std::size_t>(nx_)) + 0.5};
   }
   double metric(Pt a, Pt b) const { return std::hypot((a.u - b.u) * hx_, (a.v - b.v) * hy_); }
-
-  // Distance from p to every cell centre (+inf on blocked and unreachable cells).
-  std::vector<double> field(const Vec3& source) const {
-    const Pt p = to_cells(source);
-    const std::size_t nc = corners_.size();
-    std::vector<double> dist(nc, kInf);
-    std::vector<char> done(nc, 0);
-    using Item = std::pair<double, std::size_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-    for (std::size_t a = 0; a < nc; ++a)
-      if (sight(p, corners_[a])) {
-        dist[a] = metric(p, corners_[a]);
-        heap.push({dist[a], a});
-      }
-    while (!heap.empty()) {
-      const auto [d, a] = heap.top();
-      heap.pop();
-      if (done[a]) continue;
-      done[a] = 1;
-      for (std::size_t b = 0; b < nc; ++b)
-        if (!done[b] && corner_sight_[a * nc + b]) {
-          const double db = d + metric(corners_[a], corners_[b]);
-          if (db < dist[b]) {
-            dist[b] = db;
-            heap.push({db, b});
-          }
-        }
-    }
-    std::vector<double> out(g_.size(), kInf);
-    for (std::size_t c = 0; c < g_.size(); ++c) {
-      if (g_.blocked(c)) continue;
-      if (sight(p, centre(c))) out[c] = metric(p, centre(c));
-      for (std::size_t a = 0; a < nc; ++a)
-        if (cell_sight_[c * nc + a]) out[c] = std::min(out[c], dist[a] + metric(corners_[a], centre(c)));
-    }
-    return out;
-  }
 
   // Whether the straight segment a-b is a feasible path: it enters no blocked square's interior, runs
   // along no side that two blocked squares share, and passes no vertex at which two blocked squares
@@ -138,7 +80,7 @@ class Reference {
     return i < 0 || j < 0 || i >= nx_ || j >= ny_ || g_.blocked(g_.index(i, j));
   }
 
- private:
+ protected:
   // Liang-Barsky clip of a + t(du, dv), t in [0, 1], to the closed square; a clipped piece of positive
   // length whose midpoint is strictly inside means the segment crosses the open square (a chord of a
   // convex set lies on one side or crosses the interior).
@@ -160,6 +102,73 @@ class Reference {
   const Grid& g_;
   int nx_, ny_;
   double hx_, hy_;
+};
+
+// The exact geodesic distance by brute force, independent of the module's method.
+class Reference : public Sight {
+ public:
+  explicit Reference(const Grid& grid) : Sight(grid) {
+    // Nodes: every corner of every blocked square (convex or not; the sight test sorts them out), except
+    // where two blocked squares touch only at that corner: a path may not pass there.
+    std::vector<char> seen(static_cast<std::size_t>((nx_ + 1) * (ny_ + 1)), 0);
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i)
+        if (blocked(i, j))
+          for (int l = j; l <= j + 1; ++l)
+            for (int k = i; k <= i + 1; ++k)
+              if (!seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] && !pinch(k, l)) {
+                seen[static_cast<std::size_t>(k + (nx_ + 1) * l)] = 1;
+                corners_.push_back({static_cast<double>(k), static_cast<double>(l)});
+              }
+    const std::size_t nc = corners_.size();
+    corner_sight_.assign(nc * nc, 0);
+    for (std::size_t a = 0; a < nc; ++a)
+      for (std::size_t b = a + 1; b < nc; ++b)
+        corner_sight_[a * nc + b] = corner_sight_[b * nc + a] = sight(corners_[a], corners_[b]);
+    cell_sight_.assign(grid.size() * nc, 0);
+    for (std::size_t c = 0; c < grid.size(); ++c)
+      if (!grid.blocked(c))
+        for (std::size_t a = 0; a < nc; ++a) cell_sight_[c * nc + a] = sight(centre(c), corners_[a]);
+  }
+
+  // Distance from p to every cell centre (+inf on blocked and unreachable cells).
+  std::vector<double> field(const Vec3& source) const {
+    const Pt p = to_cells(source);
+    const std::size_t nc = corners_.size();
+    std::vector<double> dist(nc, kInf);
+    std::vector<char> done(nc, 0);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    for (std::size_t a = 0; a < nc; ++a)
+      if (sight(p, corners_[a])) {
+        dist[a] = metric(p, corners_[a]);
+        heap.push({dist[a], a});
+      }
+    while (!heap.empty()) {
+      const auto [d, a] = heap.top();
+      heap.pop();
+      if (done[a]) continue;
+      done[a] = 1;
+      for (std::size_t b = 0; b < nc; ++b)
+        if (!done[b] && corner_sight_[a * nc + b]) {
+          const double db = d + metric(corners_[a], corners_[b]);
+          if (db < dist[b]) {
+            dist[b] = db;
+            heap.push({db, b});
+          }
+        }
+    }
+    std::vector<double> out(g_.size(), kInf);
+    for (std::size_t c = 0; c < g_.size(); ++c) {
+      if (g_.blocked(c)) continue;
+      if (sight(p, centre(c))) out[c] = metric(p, centre(c));
+      for (std::size_t a = 0; a < nc; ++a)
+        if (cell_sight_[c * nc + a]) out[c] = std::min(out[c], dist[a] + metric(corners_[a], centre(c)));
+    }
+    return out;
+  }
+
+ private:
   std::vector<Pt> corners_;
   std::vector<char> corner_sight_, cell_sight_;
 };
