@@ -3,7 +3,9 @@
 // by brute force over all sources per cell in the same run. Then one evaluation of the coverage cost
 // (J, gradient, masses; travel_time, three uniform levels) with `distance: geodesic` against the
 // Euclidean kernel on the same problem. Counter ratio: geodesic time / Euclidean time (set on the
-// geodesic runs, from the baseline of the same size timed just before).
+// geodesic runs, from the baseline of the same size timed just before). BM_GeodesicNearest is the
+// one-shot call (it allocates its working memory every time); BM_GeodesicNearestWorkspace and the cost
+// keep it between calls.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -116,6 +118,26 @@ void BM_GeodesicNearest(benchmark::State& state) {
   if (base != euclidean_seconds.end()) state.counters["ratio_to_euclidean"] = (total / runs) / base->second;
 }
 BENCHMARK(BM_GeodesicNearest)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The same through a GeodesicWorkspace kept between calls (as the coverage kernel keeps one): no
+// allocation and no clearance map after the first call, which is left out of the timing.
+void BM_GeodesicNearestWorkspace(benchmark::State& state) {
+  const Instance& in = instance(static_cast<int>(state.range(0)));
+  GeodesicWorkspace workspace;
+  benchmark::DoNotOptimize(workspace.nearest(in.grid, in.sources, 3).at(0).data());
+  double total = 0.0;
+  int runs = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(workspace.nearest(in.grid, in.sources, 3).at(0).data());
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++runs;
+  }
+  state.counters["working_bytes_per_cell"] = static_cast<double>(workspace.bytes()) / static_cast<double>(in.grid.size());
+  const auto base = euclidean_seconds.find(static_cast<int>(state.range(0)));
+  if (base != euclidean_seconds.end()) state.counters["ratio_to_euclidean"] = (total / runs) / base->second;
+}
+BENCHMARK(BM_GeodesicNearestWorkspace)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // The coverage problem on an instance: three uniform levels, travel_time, equal speeds.
 CoverageProblem cost_problem(const Instance& in, DistanceKind distance) {

@@ -25,7 +25,7 @@ constexpr std::uint32_t kNotQueued = 0xffffffffu;
 // propagation would never bring it there; one spare slot per node carries it one cell further.
 constexpr int kSpareSlots = 1;
 constexpr int kClear = -1, kWall = -2, kNotDownstream = -3;  // sight results besides a blocking cell
-constexpr std::uint8_t kUnknown = 0, kSees = 1, kHidden = 2;  // the prefill's sight of a source
+constexpr std::int32_t kUnknown = -10, kSees = -11, kHidden = -12;  // the prefill's sight of a source (or a hiding cell)
 
 // A point in cell units: u = (x - lo_x) / hx, so cell (i, j) is [i, i+1] x [j, j+1]. Visibility is
 // decided here, where every blocked cell is a unit square (an affine map keeps segments and squares).
@@ -236,7 +236,7 @@ class Propagation {
     std::vector<char> tile_sees;
     std::vector<std::pair<double, int>> best(static_cast<std::size_t>(m_));  // (distance, candidate)
     std::vector<std::pair<double, int>> ranked;  // per tile cell, its m_ entries of `best`
-    std::vector<std::uint8_t> sight;             // per (tile cell, candidate): kUnknown, kSees, kHidden
+    std::vector<std::int32_t> sight;  // per (tile cell, candidate): kUnknown, kSees, or hidden (kHidden or the hiding square)
     std::vector<int> rows, cols;
     for (int j0 = 0; j0 < ny_; j0 += kTile)
       for (int i0 = 0; i0 < nx_; i0 += kTile) {
@@ -304,13 +304,22 @@ class Propagation {
               for (int a = 0; a < m_; ++a) listed |= ranked[at * static_cast<std::size_t>(m_) + static_cast<std::size_t>(a)].second == static_cast<int>(k);
               if (!listed) continue;
               const Uv c{i + 0.5, j + 0.5};
-              std::uint8_t result = sight_from_parents(i, j, q, [&](int x, int y) {
+              std::int32_t result = sight_from_parents(i, j, q, [&](int x, int y) {
                 return x >= i0 && x < i1 && y >= j0 && y < j1 && sight[local(x, y) * nc + k] == kSees;
               }) ? kSees : kUnknown;
-              if (result == kUnknown && hid >= 0 && crosses_square(q, c, hid)) result = kHidden;
+              // Hidden: a shadow widens away from the source, so the square that hides a parent (the
+              // cells beside this one towards the source), or the last cell, mostly hides this one.
+              const int sx = c.u > q.u ? 1 : (c.u < q.u ? -1 : 0), sy = c.v > q.v ? 1 : (c.v < q.v ? -1 : 0);
+              for (const auto& [x, y] : {std::pair{i - sx, j - sy}, std::pair{i, j - sy}, std::pair{i - sx, j}}) {
+                if (result != kUnknown) break;
+                if (x < i0 || x >= i1 || y < j0 || y >= j1 || (x == i && y == j)) continue;
+                const std::int32_t h = sight[local(x, y) * nc + k];
+                if (h >= 0 && crosses_square(q, c, h)) result = h;
+              }
+              if (result == kUnknown && hid >= 0 && crosses_square(q, c, hid)) result = hid;
               if (result == kUnknown) {
                 const int b = blocker(q, c);
-                result = b == kClear ? kSees : kHidden;
+                result = b == kClear ? kSees : (b >= 0 ? b : kHidden);
                 if (b >= 0) hid = b;
               }
               sight[at * nc + k] = result;
