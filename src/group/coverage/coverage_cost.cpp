@@ -232,7 +232,7 @@ ResponsibilityRegions CoverageKernel::regions(const std::vector<Vec3>& positions
 
 std::size_t CoverageKernel::working_bytes(std::size_t n_uavs) const {
   const Impl& k = *impl_;
-  std::size_t bytes = k.nodes.capacity() * sizeof(Impl::Node) + k.prefix.capacity() * sizeof(double) +
+  std::size_t bytes = k.nodes.capacity() * sizeof(Impl::Node) + (k.prefix.capacity() + k.leaf_phi.capacity()) * sizeof(double) +
                       k.tasks.capacity() * sizeof(int);
   for (const auto& c : k.centre) bytes += c.capacity() * sizeof(double);
   // Per thread: accumulators and marks for n UAVs; per task: its sparse result (bounded by n entries

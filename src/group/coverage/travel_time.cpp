@@ -29,6 +29,12 @@ void CoverageKernel::Impl::build_children(int idx) {
   }
   if (leaf) {
     leaf_mass(idx);
+    nodes[static_cast<std::size_t>(idx)].phi_offset = leaf_phi.size();
+    const Grid& grid = problem.grid;
+    for (int z = nd.a[2]; z < nd.b[2]; ++z)
+      for (int y = nd.a[1]; y < nd.b[1]; ++y)
+        for (int x = nd.a[0]; x < nd.b[0]; ++x)
+          for (int m = 0; m < levels; ++m) leaf_phi.push_back(problem.density[static_cast<std::size_t>(m)][grid.index(x, y, z)]);
     return;
   }
   const int first = static_cast<int>(nodes.size());
@@ -99,9 +105,10 @@ void CoverageKernel::Impl::visit(int idx, const std::vector<int>& parent, std::s
   s.top_f.resize(static_cast<std::size_t>(M));
   s.top_i.resize(static_cast<std::size_t>(M));
   const bool squared = problem.cost == CostKind::squared;
+  const double* phi = leaf_phi.data() + nd.phi_offset;  // M per cell, in this loop's order
   for (int z = nd.a[2]; z < nd.b[2]; ++z)
     for (int y = nd.a[1]; y < nd.b[1]; ++y)
-      for (int x = nd.a[0]; x < nd.b[0]; ++x) {
+      for (int x = nd.a[0]; x < nd.b[0]; ++x, phi += M) {
         const std::size_t cell = grid.index(x, y, z);
         if (grid.blocked(cell)) {
           if (regions)
@@ -112,14 +119,14 @@ void CoverageKernel::Impl::visit(int idx, const std::vector<int>& parent, std::s
                              centre[2][static_cast<std::size_t>(z)]};
         if (regions == nullptr) {
           bool any = false;
-          for (int m = 0; m < M && !any; ++m) any = problem.density[static_cast<std::size_t>(m)][cell] != 0.0;
+          for (int m = 0; m < M && !any; ++m) any = phi[m] != 0.0;
           if (!any) continue;
         }
         top_at(p, s.candidates[depth], q, M, s.top_f.data(), s.top_i.data());
         for (int m = 0; m < M; ++m) {
           const int i = s.top_i[static_cast<std::size_t>(m)];
           if (regions) regions->owner[static_cast<std::size_t>(m)][cell] = i;
-          const double w = problem.density[static_cast<std::size_t>(m)][cell];
+          const double w = phi[m];
           if (w == 0.0) continue;
           const Vec3& pi = p[static_cast<std::size_t>(i)];
           const double f = s.top_f[static_cast<std::size_t>(m)];

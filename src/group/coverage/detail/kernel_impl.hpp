@@ -37,6 +37,7 @@ struct CoverageKernel::Impl {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0}, o{0, 0, 0};  // hull of cell centres, its centre
     double mass = 0.0;                                         // sum of phi over all levels
     std::size_t cells = 0;
+    std::size_t phi_offset = 0;  // travel_time tree, leaves: the first of their densities in leaf_phi
   };
 
   const CoverageProblem& problem;
@@ -62,6 +63,10 @@ struct CoverageKernel::Impl {
   std::vector<std::size_t> task_slot;  // first slot of each task
   std::vector<std::size_t> task_row;   // first entry in row_has_mass of each task
   std::vector<char> row_has_mass;      // per tile row: whether any level has mass on it
+  // The travel_time tree's densities, leaf by leaf in the order the leaves are visited, each leaf's
+  // cells in (z, y, x) order with their M levels side by side: a leaf reads one contiguous block
+  // instead of M scattered pieces of rows (the level-major arrays made the leaves wait on memory).
+  std::vector<double> leaf_phi;
   // Geodesic distance: the propagation's buffers, kept between evaluations. A second thread that finds
   // them busy works in its own.
   mutable std::mutex geodesic_mutex;
