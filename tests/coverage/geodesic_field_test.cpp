@@ -335,6 +335,38 @@ TEST(GeodesicField, GradientMatchesCentralFiniteDifferences) {
   EXPECT_GT(checked, 1000u);
 }
 
+// A workspace kept between calls gives every time what a fresh call gives, bit for bit: other sources,
+// other counts (so other slot counts), other label counts, and a second grid in between (which makes
+// it rebuild, and then rebuild again for the first).
+TEST(GeodesicField, WorkspaceReusedGivesWhatAFreshCallGives) {
+  Rng rng(4242);
+  const Grid a = random_map(rng, true), b = random_map(rng, false);
+  GeodesicWorkspace workspace;
+  for (int call = 0; call < 24; ++call) {
+    std::string trace = "call ";
+    trace += std::to_string(call);
+    SCOPED_TRACE(trace);
+    const Grid& grid = call % 5 == 3 ? b : a;
+    if (grid.free_count() < 10) continue;
+    const int n = 1 + static_cast<int>(rng.below(7)), per_cell = 1 + static_cast<int>(rng.below(3));
+    std::vector<Vec3> sources;
+    for (int i = 0; i < n; ++i) sources.push_back(random_free_point(grid, rng));
+    const GeodesicLabels fresh = geodesic_nearest(grid, sources, per_cell);
+    const GeodesicLabels& kept = workspace.nearest(grid, sources, per_cell);
+    ASSERT_EQ(kept.cells(), fresh.cells());
+    ASSERT_EQ(kept.per_cell(), per_cell);
+    for (std::size_t c = 0; c < grid.size(); ++c)
+      for (int k = 0; k < per_cell; ++k) {
+        const GeodesicLabel& x = kept.at(c)[static_cast<std::size_t>(k)];
+        const GeodesicLabel& y = fresh.at(c)[static_cast<std::size_t>(k)];
+        ASSERT_EQ(x.source, y.source) << "cell " << c << " rank " << k;
+        ASSERT_EQ(x.first_hop, y.first_hop) << "cell " << c << " rank " << k;
+        ASSERT_TRUE(x.distance == y.distance || (std::isinf(x.distance) && std::isinf(y.distance))) << "cell " << c;
+      }
+  }
+  EXPECT_GT(workspace.bytes(), 0u);
+}
+
 TEST(GeodesicField, RejectsWhatItCannotAnswer) {
   const Grid line(1, {0, 0, 0}, {1, 0, 0}, {10, 1, 1});
   EXPECT_THROW(geodesic_nearest(line, {Vec3(0.5, 0, 0)}, 1), std::invalid_argument);
