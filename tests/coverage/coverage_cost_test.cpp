@@ -217,3 +217,35 @@ TEST(CoverageKernel, RowSweepMatchesBruteForceWithExactTiesAcrossManyTiles) {
     EXPECT_EQ(kernel.regions(p).owner, brute_force_owners(problem, p)) << what;
   }
 }
+
+// travel_time with one speed for every UAV (as the missions use it; the random problems above draw a
+// speed per UAV): against the plain definition, on random positions and on a half-integer lattice where
+// many cells are exactly tied (decided by index), in 1-D, 2-D and 3-D.
+TEST(CoverageKernel, TravelTimeAtOneSpeedMatchesBruteForceWithExactTies) {
+  Rng rng(45);
+  struct Shape {
+    int dims;
+    std::array<int, 3> cells;
+    int levels, n;
+  };
+  for (const Shape& sh : {Shape{1, {400, 1, 1}, 3, 9}, Shape{2, {90, 70, 1}, 3, 25}, Shape{2, {60, 40, 1}, 2, 7},
+                          Shape{3, {30, 12, 10}, 2, 10}}) {
+    for (const bool lattice : {false, true}) {
+      std::array<double, 3> hi{0, 0, 0};
+      for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
+      Grid grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+      CoverageProblem problem = random_problem(grid, rng, sh.levels, CostKind::travel_time, sh.n);
+      problem.speeds.assign(static_cast<std::size_t>(sh.n), 1.7);
+      std::vector<Vec3> p = random_positions(grid, rng, sh.n);
+      if (lattice)
+        for (auto& v : p)
+          for (int d = 0; d < sh.dims; ++d)
+            v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+      p[1] = p[0];  // a coincident pair
+      const std::string what = "dims " + std::to_string(sh.dims) + " M " + std::to_string(sh.levels) + (lattice ? " lattice" : " random");
+      const CoverageKernel kernel(problem);
+      expect_same(kernel.evaluate(p), evaluate_coverage_reference(problem, p), what.c_str());
+      EXPECT_EQ(kernel.regions(p).owner, brute_force_owners(problem, p)) << what;
+    }
+  }
+}
