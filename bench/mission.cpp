@@ -2,7 +2,10 @@
 // (dynamics, control, avoidance, planning, re-coverage), against the dynamics-only floor of the same
 // fleet in the same run; and one re-coverage call warm-started against a cold multi-start optimisation.
 // The simulated span is the benchmark argument (the issue's target: 3600 s at >= 20x real time).
+// BM_Mission1000 is the scale case of issue 14: 1000 UAVs on 1000 x 1000 cells, M = 3, 20 s here and
+// 600 s (ten simulated minutes) as its long size, with each block's time and the peak resident memory.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <ctime>
 #include <string>
@@ -45,8 +48,29 @@ fleet:
   return ef::parse_scenario(text, "fleet100.yaml", ".");
 }
 
-void BM_Mission100(benchmark::State& state) {
-  const auto sc = fleet100();
+// 1000 UAVs, 1000 x 1000 cells of 0.25 m (250 m a side), the same three levels with ten times the
+// rates, starts on a 7.7 m lattice.
+ef::Scenario fleet1000() {
+  std::string text = R"(version: 1
+name: fleet1000
+seed: 7
+domain: {bounds: [[0, 250], [0, 250]], cells: [1000, 1000]}
+demand:
+  - {uavs: 1, rate: 0.6, density: uniform}
+  - {uavs: 2, rate: 0.3, density: {gaussians: [{mean: [75, 175], sigma: [40, 40], weight: 1.0}]}}
+  - {uavs: 3, rate: 0.1, density: {gaussians: [{mean: [175, 75], sigma: [40, 40], weight: 1.0}]}}
+service_time: 20
+events: {poisson: {until: 3600}}
+fleet:
+  vehicles:
+)";
+  for (int i = 0; i < 1000; ++i)
+    text += fmt::format("    - {{id: uav{}, start: [{:.2f}, {:.2f}]}}\n", i + 1, 4 + (i % 32) * 7.7, 4 + (i / 32) * 7.7);
+  return ef::parse_scenario(text, "fleet1000.yaml", ".");
+}
+
+// One mission over the benchmark's span, with the mission's own clock per block.
+void run_mission(benchmark::State& state, const ef::Scenario& sc) {
   const double span = static_cast<double>(state.range(0));
   for (auto _ : state) {
     const double cpu0 = thread_cpu_seconds();
@@ -74,8 +98,16 @@ void BM_Mission100(benchmark::State& state) {
     state.counters["generated"] = m.generated;
     state.counters["mean_wait_s"] = m.mean_waiting_time;
   }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // the whole process so far
 }
+
+void BM_Mission100(benchmark::State& state) { run_mission(state, fleet100()); }
 BENCHMARK(BM_Mission100)->Arg(60)->Arg(3600)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_Mission1000(benchmark::State& state) { run_mission(state, fleet1000()); }
+BENCHMARK(BM_Mission1000)->Arg(20)->Arg(600)->Unit(benchmark::kSecond)->Iterations(1);
 
 // Baseline: the same 100 flight stacks hovering, nothing else: the floor of any full-dynamics fleet.
 void BM_DynamicsOnly100(benchmark::State& state) {
