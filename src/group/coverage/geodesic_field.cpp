@@ -234,8 +234,7 @@ class Propagation {
     std::vector<double> kth(static_cast<std::size_t>(n_));
     std::vector<std::int32_t> candidates;
     std::vector<char> tile_sees;
-    std::vector<std::pair<double, int>> best(static_cast<std::size_t>(m_));  // (distance, candidate)
-    std::vector<std::pair<double, int>> ranked;  // per tile cell, its m_ entries of `best`
+    std::vector<std::pair<double, int>> ranked;  // per tile cell, its m_ nearest (distance, candidate)
     std::vector<std::int32_t> sight;  // per (tile cell, candidate): kUnknown, kSees, or hidden (kHidden or the hiding square)
     std::vector<int> rows, cols;
     for (int j0 = 0; j0 < ny_; j0 += kTile)
@@ -262,11 +261,11 @@ class Propagation {
             const Uv c{i + 0.5, j + 0.5};
             // Ranked by squared distance (no square root per candidate), ties by index; then the
             // M + 1 taken, by (distance, index) as the slots are ordered.
-            std::fill(best.begin(), best.end(), std::pair<double, int>(kInf, -1));
+            std::pair<double, int>* best = ranked.data() + local(i, j) * static_cast<std::size_t>(m_);
             for (std::size_t k = 0; k < nc; ++k) {  // index order: a tie keeps the lower index first
               const Uv q = source_uv_[static_cast<std::size_t>(candidates[k])];
               const double x = (q.u - c.u) * hx_, y = (q.v - c.v) * hy_, d2 = x * x + y * y;
-              if (!(d2 < best.back().first)) continue;
+              if (!(d2 < best[m_ - 1].first)) continue;
               int at = m_ - 1;
               while (at > 0 && d2 < best[static_cast<std::size_t>(at - 1)].first) {
                 best[static_cast<std::size_t>(at)] = best[static_cast<std::size_t>(at - 1)];
@@ -274,14 +273,13 @@ class Propagation {
               }
               best[static_cast<std::size_t>(at)] = {d2, static_cast<int>(k)};
             }
-            for (auto& [d, k] : best) d = std::sqrt(d);  // as metric() computes it
+            for (int a = 0; a < m_; ++a) best[a].first = std::sqrt(best[a].first);  // as metric() computes it
             for (int a = 1; a < m_; ++a)  // a rounding tie of the roots goes by index
               for (int b = a; b > 0 && best[static_cast<std::size_t>(b)].first == best[static_cast<std::size_t>(b - 1)].first &&
                               candidates[static_cast<std::size_t>(best[static_cast<std::size_t>(b)].second)] <
                                   candidates[static_cast<std::size_t>(best[static_cast<std::size_t>(b - 1)].second)];
                    --b)
                 std::swap(best[static_cast<std::size_t>(b)], best[static_cast<std::size_t>(b - 1)]);
-            std::copy(best.begin(), best.end(), ranked.begin() + static_cast<std::ptrdiff_t>(local(i, j) * static_cast<std::size_t>(m_)));
           }
         tile_sees.assign(nc, 0);
         for (std::size_t k = 0; k < nc; ++k) {
@@ -327,7 +325,10 @@ class Propagation {
         }
         for (int j = j0; j < j1; ++j)
           for (int i = i0; i < i1; ++i) {
-            if (blocked(i, j)) continue;
+            if (blocked(i, j)) {
+              final_[static_cast<std::size_t>(cell(i, j))] = 1;  // never takes a label
+              continue;
+            }
             const std::size_t at = local(i, j);
             Slot* slots = slots_of_cell(cell(i, j));
             int filled = 0;
@@ -341,9 +342,7 @@ class Propagation {
             final_[static_cast<std::size_t>(cell(i, j))] = filled == m_;
           }
       }
-    // Which direct labels to queue. Blocked cells count as final here (they never take a label).
-    for (int c = 0; c < cells(); ++c)
-      if (blocked_[static_cast<std::size_t>(c)]) final_[static_cast<std::size_t>(c)] = 1;
+    // Which direct labels to queue (blocked cells are final: above).
     for (int j = 0; j < ny_; ++j) {
       const int j_lo = std::max(j - 1, 0), j_hi = std::min(j + 1, ny_ - 1);
       for (int i = 0; i < nx_; ++i) {
