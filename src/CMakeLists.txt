@@ -25,6 +25,8 @@ ef_library(core       core                  Eigen3::Eigen fmt::fmt)   # value ty
 ef_library(scenario   scenario              ef_core)                  # reading scenario files
 target_link_libraries(ef_scenario PRIVATE yaml-cpp)
 ef_library(coverage   group/coverage        ef_core Threads::Threads)
+# The travel-time integrand's square roots vectorise only without errno (their arguments are >= 0).
+set_source_files_properties(group/coverage/travel_run.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 ef_library(planning   individual/planning   ef_core)
 ef_library(vehicle    vehicle               ef_core)
 ef_library(control    individual/control    ef_vehicle ef_core)

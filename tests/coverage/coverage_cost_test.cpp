@@ -249,3 +249,47 @@ TEST(CoverageKernel, TravelTimeAtOneSpeedMatchesBruteForceWithExactTies) {
     }
   }
 }
+
+// travel_time with two speeds, 1 and 2, on a half-integer lattice: sqrt(4 x) / 2 = sqrt(x) exactly, so
+// the Apollonius circles between a fast and a slow UAV pass exactly through many cell centres (ties,
+// decided by index) and the row sweep's quadratic bounds meet them head on. Against the plain
+// definition and against the tree (the earlier method, a second implementation), in 1-D, 2-D and 3-D,
+// rows across several tiles; then random speeds on random positions against the tree alone.
+TEST(CoverageKernel, TravelTimeWithUnequalSpeedsMatchesBruteForceAndTheTree) {
+  Rng rng(46);
+  struct Shape {
+    int dims;
+    std::array<int, 3> cells;
+    int levels, n;
+  };
+  int cases = 0;
+  for (const Shape& sh : {Shape{1, {700, 1, 1}, 3, 9}, Shape{2, {150, 60, 1}, 3, 25}, Shape{2, {70, 40, 1}, 2, 7},
+                          Shape{3, {80, 8, 6}, 2, 10}}) {
+    for (const bool lattice : {true, false}) {
+      std::array<double, 3> hi{0, 0, 0};
+      for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
+      Grid grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+      CoverageProblem problem = random_problem(grid, rng, sh.levels, CostKind::travel_time, sh.n);
+      std::vector<Vec3> p = random_positions(grid, rng, sh.n);
+      problem.speeds.clear();
+      for (int i = 0; i < sh.n; ++i) problem.speeds.push_back(lattice ? (rng.below(2) ? 2.0 : 1.0) : rng.uniform(0.3, 3.0));
+      if (lattice)
+        for (auto& v : p)
+          for (int d = 0; d < sh.dims; ++d)
+            v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+      p[1] = p[0];  // a coincident pair, at different speeds or the same
+      const std::string what = "dims " + std::to_string(sh.dims) + " M " + std::to_string(sh.levels) + (lattice ? " lattice" : " random");
+      const CoverageKernel sweep(problem), tree(problem, 1, KernelMethod::tree);
+      const auto a = sweep.evaluate(p);
+      expect_same(a, tree.evaluate(p), (what + " vs tree").c_str());
+      const auto owners = sweep.regions(p).owner;
+      EXPECT_EQ(owners, tree.regions(p).owner) << what;
+      if (lattice) {
+        expect_same(a, evaluate_coverage_reference(problem, p), what.c_str());
+        EXPECT_EQ(owners, brute_force_owners(problem, p)) << what;
+      }
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 8);
+}

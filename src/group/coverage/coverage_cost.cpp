@@ -18,12 +18,13 @@ namespace ef::coverage {
 
 using detail::check_positions;
 
-CoverageKernel::Impl::Impl(const CoverageProblem& p, int t) : problem(p), threads(std::max(1, t)) {
+CoverageKernel::Impl::Impl(const CoverageProblem& p, int t, KernelMethod method)
+    : problem(p), threads(std::max(1, t)) {
   const Grid& grid = problem.grid;
   dims = grid.dims();
   levels = problem.levels();
   leaf_edge = dims == 1 ? 16 : (dims == 2 ? 4 : 2);
-  rows = problem.cost == CostKind::squared;
+  rows = method == KernelMethod::automatic;
   double h = 0.0;
   for (int d = 0; d < dims; ++d) h = (d == 0) ? grid.cell_size(d) : std::min(h, grid.cell_size(d));
   half_cell = 0.5 * h;
@@ -50,7 +51,7 @@ CoverageKernel::Impl::Impl(const CoverageProblem& p, int t) : problem(p), thread
           leaf_mass(static_cast<int>(nodes.size()) - 1);
           tasks.push_back(static_cast<int>(nodes.size()) - 1);
         }
-    build_prefix();
+    build_rows();
   } else {
     nodes.push_back(make_node({0, 0, 0}, grid.cells()));
     build_children(0);
@@ -123,7 +124,7 @@ void CoverageKernel::Impl::cull(const std::array<double, 3>& lo, const std::arra
 void CoverageKernel::Impl::run_task(int task, const std::vector<Vec3>& p, const std::vector<int>& all, Scratch& s,
                                     TaskResult& out, ResponsibilityRegions* regions) const {
   s.cost = Neumaier{};
-  if (rows && problem.cost == CostKind::squared)
+  if (rows)
     sweep_tile(task, p, all, s, regions);
   else
     visit(tasks[static_cast<std::size_t>(task)], all, 0, p, s, regions);
@@ -209,8 +210,8 @@ CoverageEvaluation CoverageKernel::Impl::evaluate(const std::vector<Vec3>& posit
   return ev;
 }
 
-CoverageKernel::CoverageKernel(const CoverageProblem& problem, int threads)
-    : impl_(std::make_unique<Impl>(problem, threads)) {
+CoverageKernel::CoverageKernel(const CoverageProblem& problem, int threads, KernelMethod method)
+    : impl_(std::make_unique<Impl>(problem, threads, method)) {
   if (problem.density.empty()) throw std::invalid_argument("coverage: a problem needs at least one level");
   for (const auto& level : problem.density)
     if (level.size() != problem.grid.size()) throw std::invalid_argument("coverage: density size != cells");

@@ -32,9 +32,16 @@ struct ResponsibilityRegions {
 // The fast evaluator. Built once per problem (it precomputes per-row prefix sums of phi), then
 // evaluated at any number of positions. Holds a reference to `problem`, which must outlive it.
 // Method, cost and memory: docs/coverage.md. A result does not depend on the thread count.
+// How the kernel walks the grid (docs/coverage.md): `automatic` is the row sweep, for both costs;
+// `tree` is the earlier 2^dims-ary tree with per-cell ranking at its leaves, slower, kept as the
+// benchmarks' baseline and as a second implementation for the tests. Both give the same regions and
+// the same cost, gradient and step scales to rounding.
+enum class KernelMethod { automatic, tree };
+
 class CoverageKernel {
  public:
-  explicit CoverageKernel(const CoverageProblem& problem, int threads = 1);
+  explicit CoverageKernel(const CoverageProblem& problem, int threads = 1,
+                          KernelMethod method = KernelMethod::automatic);
   ~CoverageKernel();
   CoverageKernel(const CoverageKernel&) = delete;
   CoverageKernel& operator=(const CoverageKernel&) = delete;

@@ -1,5 +1,6 @@
 // The coverage kernel's inside (CoverageKernel::Impl), shared by its parts: the tiling and threads
-// (coverage_cost.cpp), the row sweep (row_sweep.cpp) and the travel_time tree (travel_time.cpp).
+// (coverage_cost.cpp), the row sweep (row_sweep.cpp; travel_time's integrand in travel_run.cpp) and
+// the tree (travel_time.cpp), the previous method, kept as a baseline and a second implementation.
 #pragma once
 
 #include <array>
@@ -45,7 +46,7 @@ struct CoverageKernel::Impl {
   int dims;
   int levels;
   int leaf_edge;
-  bool rows;         // squared cost: the row sweep (docs/coverage.md); travel_time: the tree
+  bool rows;         // the row sweep (docs/coverage.md); else the tree (KernelMethod::tree)
   double half_cell;  // Weiszfeld's distance floor
   std::array<std::vector<double>, 3> centre;  // cell-centre coordinate per dimension and index
   std::vector<Node> nodes;
@@ -81,7 +82,8 @@ struct CoverageKernel::Impl {
     std::vector<double> top_f;
     std::vector<int> top_i;
     std::vector<int> row_cands;                  // row sweep: the row's candidates (UAV indices)
-    std::vector<double> row_px, row_e, row_f;    // their x, (y, z) part of f, f at the run's start
+    std::vector<double> row_px, row_e, row_f;    // their x, (y, z) part of |c - p|^2, f at the run's start
+    std::vector<double> row_s, row_t;            // 1 / speed^2 (1 for squared), t = s |c - p|^2 there
     std::vector<int> row_top;                    // positions in row_cands of the top M, by rank
     // A planned row (sweep_row): its runs, integrated one row later so that the prefix records they
     // read, prefetched when the row is planned, have arrived by then. Two plans, used in turn.
@@ -111,14 +113,14 @@ struct CoverageKernel::Impl {
   };
 
   // The tiling (coverage_cost.cpp): the row sweep's tiles or the tree's root, and their masses.
-  Impl(const CoverageProblem& p, int t);
+  Impl(const CoverageProblem& p, int t, KernelMethod method);
   Node make_node(std::array<int, 3> a, std::array<int, 3> b) const;
   void leaf_mass(int idx);
   // The travel_time tree (travel_time.cpp).
   void build_children(int idx);
   void collect_tasks(int idx);
-  // The row sweep's prefix records (row_sweep.cpp).
-  void build_prefix();
+  // Which rows carry mass, and (squared cost) the row sweep's prefix records (row_sweep.cpp).
+  void build_rows();
 
   // f_i at squared distance d2.
   double f_of(std::size_t i, double d2) const {
@@ -151,6 +153,10 @@ struct CoverageKernel::Impl {
   void sweep_row(const Node& tile, int y, int z, std::size_t slot, const std::vector<int>& tile_cands,
                  const std::vector<Vec3>& p, Scratch& s, ResponsibilityRegions* regions) const;
   void flush_row(Scratch& s, const std::vector<Vec3>& p, ResponsibilityRegions* regions) const;
+  void write_owners(const Scratch::RowPlan& plan, std::size_t run, int x, int end, ResponsibilityRegions* regions) const;
+  // travel_time: one planned run of a row, integrated cell by cell (travel_run.cpp).
+  void integrate_travel_run(const Scratch::RowPlan& plan, std::size_t run, int x, int end, Scratch& s,
+                            const std::vector<Vec3>& p) const;
 
   // travel_time (travel_time.cpp): the tree with candidate culling, cell by cell at its leaves.
   int top_at(const std::vector<Vec3>& p, const std::vector<int>& cands, const double q[3], int K, double* tf,
