@@ -1,6 +1,6 @@
 // One optimiser iteration's work (regions, cost and gradient) on a 1000 x 1000 grid, n = 100 UAVs,
 // M = 3, squared cost: the row-sweep kernel on 1 and 2 threads against the brute-force O(n cells)
-// baseline in the same run. Counter bytes_per_cell: the kernel's working memory plus the problem's
+// baseline in the same run; travel_time, equal and unequal speeds, against the earlier tree. Counter bytes_per_cell: the kernel's working memory plus the problem's
 // densities, per cell.
 #include <benchmark/benchmark.h>
 
@@ -69,12 +69,34 @@ void BM_KernelRegions(benchmark::State& state) {
 }
 BENCHMARK(BM_KernelRegions)->Unit(benchmark::kMillisecond);
 
+// travel_time, the same case: args (equal speeds?, threads, method). Equal speeds: every UAV at 1 m/s
+// (as the missions use it); unequal: speeds drawn in [0.5, 2]. Method 1 is the tree, the previous
+// implementation, kept as the baseline in the same run.
 void BM_TravelTimeIteration(benchmark::State& state) {
-  const Instance& in = instance(CostKind::travel_time);
-  const CoverageKernel kernel(in.problem, 1);
-  for (auto _ : state) benchmark::DoNotOptimize(kernel.evaluate(in.positions).cost);
+  CoverageProblem problem = instance(CostKind::travel_time).problem;
+  const auto& positions = instance(CostKind::travel_time).positions;
+  if (state.range(0) != 0) problem.speeds.assign(positions.size(), 1.0);
+  const auto method = state.range(2) != 0 ? KernelMethod::tree : KernelMethod::automatic;
+  const CoverageKernel kernel(problem, static_cast<int>(state.range(1)), method);
+  double cost = 0.0;
+  for (auto _ : state) {
+    const auto ev = kernel.evaluate(positions);
+    cost = ev.cost;
+    benchmark::DoNotOptimize(ev.gradient.data());
+  }
+  state.counters["cost"] = cost;
 }
-BENCHMARK(BM_TravelTimeIteration)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TravelTimeIteration)
+    ->ArgNames({"equal", "threads", "tree"})
+    ->Args({1, 1, 0})
+    ->Args({1, 2, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 1, 0})
+    ->Args({0, 2, 0})
+    ->Args({0, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The baseline: every cell looks at every UAV (and sorts them), O(n cells log n).
 void BM_BruteForceIteration(benchmark::State& state) {

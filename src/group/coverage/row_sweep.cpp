@@ -181,24 +181,29 @@ void CoverageKernel::Impl::sweep_row(const Node& tile, int y, int z, std::size_t
   int x = x0;
   while (x < x1) {
     const double qx = centre[0][static_cast<std::size_t>(x)];
-    // The exact order at cell x, as the cell-by-cell definition computes it.
-    int cnt = 0;
+    // The top M at cell x by key (ties by index: candidates are in index order).
+    auto rank = [&](const double* key) {
+      int cnt = 0;
+      for (std::size_t k = 0; k < C; ++k) {
+        const double fk = key[k];
+        if (cnt < M || fk < key[top[cnt - 1]]) {
+          int j = cnt < M ? cnt++ : cnt - 1;
+          while (j > 0 && key[top[j - 1]] > fk) {
+            top[j] = top[j - 1];
+            --j;
+          }
+          top[j] = static_cast<int>(k);
+        }
+      }
+      assert(cnt == M);
+    };
+    // The order at cell x by t. For squared t = f, the cell-by-cell definition itself; for travel_time
+    // the order by f wherever no two keys that matter lie within tol (checked below).
     for (std::size_t k = 0; k < C; ++k) {
       const double dx = qx - px[k];
-      const double d2 = dx * dx + e[k];
-      const double fk = squared ? d2 : f_of(static_cast<std::size_t>(s.row_cands[k]), d2);
-      f[k] = fk;
-      if (!squared) t[k] = sk[k] * d2;
-      if (cnt < M || fk < f[top[cnt - 1]]) {
-        int j = cnt < M ? cnt++ : cnt - 1;
-        while (j > 0 && f[top[j - 1]] > fk) {
-          top[j] = top[j - 1];
-          --j;
-        }
-        top[j] = static_cast<int>(k);
-      }
+      t[k] = sk[k] * (dx * dx + e[k]);
     }
-    assert(cnt == M);
+    rank(t);
     // The run: every pair that must keep its order stays apart by more than a rounding margin.
     // Along the run every t that decides a crossing stays below 2 (t_M + s_M width^2) (t_M = t of the
     // M-th at qx), so its rounding is far below tol. Branch-free where the differences are affine:
@@ -253,6 +258,14 @@ void CoverageKernel::Impl::sweep_row(const Node& tile, int y, int z, std::size_t
     } else {
       for (std::size_t k = 0; k < C; ++k)
         if (t[k] != inf) limit = std::min(limit, bound(t_last, px_last, e_last, s_last, t[k], px[k], e[k], sk[k]));
+    }
+    if (!squared && !(limit > qx)) {
+      // A near tie at this cell, which is a run of its own: its order by f, exactly as the definition.
+      for (std::size_t k = 0; k < C; ++k) {
+        const double dx = qx - px[k];
+        f[k] = f_of(static_cast<std::size_t>(s.row_cands[k]), dx * dx + e[k]);
+      }
+      rank(f);
     }
     // The run is the cells from x whose centres lie before `limit`: centre_j = lo + (j + 1/2) h.
     int end = x1;
