@@ -34,6 +34,7 @@ CoverageRun run_coverage(const Scenario& scenario, const CoverageRequest& reques
   for (const auto& p : run.result.positions) doc["positions"].push_back(point_json(p, dims));
   doc["cost"] = run.result.cost;
   doc["iterations"] = run.result.iterations;
+  doc["evaluations"] = run.result.evaluations;
   doc["cost_history"] = run.result.cost_history;
   doc["converged"] = run.result.converged;
   doc["start"] = run.result.start;  // which of the --starts runs won (0: the fleet's own starts)

@@ -298,3 +298,33 @@ TEST(Optimiser, ProjectionFindsTheNearestFreeCentre) {
     }
   }
 }
+
+// With M = 3 levels some UAVs meet (ERRATA note 8: coincident positions can be minima), and there the
+// per-UAV steps fail: a tie hands one of the pair all the mass, and no step along them lowers J, so a
+// line search halves to nothing. Moving such a group as one keeps the descent going: the line search
+// takes its first or second trial on nearly every iteration, and the descent ends by its tolerance,
+// not by 30 halvings in a row.
+TEST(Optimiser, MeetingUavsDescendAsOneInsteadOfStalling) {
+  const Grid grid(2, {0, 0, 0}, {10, 10, 0}, {100, 100, 1});
+  std::vector<std::vector<double>> w(3, std::vector<double>(grid.size(), 1.0));
+  for (std::size_t j = 0; j < grid.size(); ++j) {
+    const Vec3 c = grid.centre(j);
+    w[0][j] = std::exp(-0.125 * (c - Vec3(3, 4, 0)).squaredNorm());
+    w[1][j] = std::exp(-0.125 * (c - Vec3(7, 6, 0)).squaredNorm());
+  }
+  const auto problem = make_coverage_problem(grid, w, {0.02, 0.01, 0.005}, CostKind::travel_time,
+                                             std::vector<double>(20, 1.0));
+  Rng rng(12);
+  OptimiserOptions opt;
+  opt.starts = 1;
+  const auto r = descend_coverage(problem, random_positions(grid, rng, 20), opt);
+  expect_invariants(problem, r);
+  bool met = false;  // the case this test is about: some pair within a cell of each other on the way
+  for (const auto& step : r.path)
+    for (std::size_t i = 0; i < step.size(); ++i)
+      for (std::size_t j = i + 1; j < step.size(); ++j) met = met || (step[i] - step[j]).norm() <= 0.1;
+  EXPECT_TRUE(met);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.iterations, opt.max_iterations);
+  EXPECT_LE(r.evaluations, r.iterations + r.iterations / 4 + 5) << r.iterations << " iterations";
+}

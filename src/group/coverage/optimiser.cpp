@@ -67,6 +67,7 @@ CoverageResult descend_coverage(const CoverageProblem& problem, const std::vecto
   CoverageResult result;
   std::vector<Vec3> p = projected(grid, start);
   CoverageEvaluation ev = kernel.evaluate(p);
+  result.evaluations = 1;
   result.cost_history.push_back(ev.cost);
   result.path.push_back(p);
   double step = 1.0;
@@ -75,12 +76,40 @@ CoverageResult descend_coverage(const CoverageProblem& problem, const std::vecto
   std::vector<int> rep;
   double cluster_radius = grid.cell_size(0);
   for (int d = 1; d < grid.dims(); ++d) cluster_radius = std::min(cluster_radius, grid.cell_size(d));
+  std::vector<Vec3> mean(n), grad(n);
+  std::vector<double> scale(n), members(n);
   for (int it = 0; it < options.max_iterations; ++it) {
     // Per-UAV scaled descent direction: -g_i / h_i (the jump to the weighted centroid, eq. (5)).
     double longest = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       direction[i] = ev.step_scale[i] > 0.0 ? Vec3(-ev.gradient[i] / ev.step_scale[i]) : Vec3(Vec3::Zero());
       longest = std::max(longest, direction[i].norm());
+    }
+    // Near-coincident UAVs (ERRATA note 8): J is not differentiable where they meet, and split
+    // per-UAV steps zig-zag there (a tie hands one of them all the mass), so that no step along them
+    // lowers J. A group moves as one instead: each member towards the group's mean less the group's
+    // summed gradient over its summed step scale, where all of them meet at a full step.
+    if (find_clusters(p, cluster_radius, rep)) {
+      std::fill(mean.begin(), mean.end(), Vec3::Zero());
+      std::fill(grad.begin(), grad.end(), Vec3::Zero());
+      std::fill(scale.begin(), scale.end(), 0.0);
+      std::fill(members.begin(), members.end(), 0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto r = static_cast<std::size_t>(rep[i]);
+        mean[r] += p[i];
+        grad[r] += ev.gradient[i];
+        scale[r] += ev.step_scale[i];
+        members[r] += 1.0;
+      }
+      longest = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto r = static_cast<std::size_t>(rep[i]);
+        if (members[r] >= 2.0) {
+          const Vec3 centre = mean[r] / members[r];
+          direction[i] = (scale[r] > 0.0 ? Vec3(centre - grad[r] / scale[r]) : centre) - p[i];
+        }
+        longest = std::max(longest, direction[i].norm());
+      }
     }
     if (!(longest > 0.0)) {
       result.converged = true;
@@ -92,40 +121,10 @@ CoverageResult descend_coverage(const CoverageProblem& problem, const std::vecto
     for (int h = 0; h < kMaxHalvings; ++h, alpha *= 0.5) {
       for (std::size_t i = 0; i < n; ++i) trial[i] = project_to_free_space(grid, p[i] + alpha * direction[i]);
       next = kernel.evaluate(trial);
+      ++result.evaluations;
       if (next.cost < ev.cost) {  // ERRATA note 6: accept only what lowers J_exp itself
         accepted = true;
         break;
-      }
-    }
-    // Near-coincident UAVs (ERRATA note 8): J is not differentiable where they meet, and split
-    // per-UAV steps zig-zag there (a tie hands one of them all the mass). Also try moving each group
-    // as one: to its mean less the group's summed gradient over its summed step scale.
-    if (find_clusters(p, cluster_radius, rep)) {
-      std::vector<Vec3> mean(n, Vec3::Zero()), grad(n, Vec3::Zero());
-      std::vector<double> scale(n, 0.0), members(n, 0.0);
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto r = static_cast<std::size_t>(rep[i]);
-        mean[r] += p[i];
-        grad[r] += ev.gradient[i];
-        scale[r] += ev.step_scale[i];
-        members[r] += 1.0;
-      }
-      std::vector<Vec3> grouped(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto r = static_cast<std::size_t>(rep[i]);
-        if (members[r] < 2.0) {
-          grouped[i] = project_to_free_space(grid, p[i] + direction[i]);
-          continue;
-        }
-        const Vec3 centre = mean[r] / members[r];
-        grouped[i] = project_to_free_space(grid, scale[r] > 0.0 ? Vec3(centre - grad[r] / scale[r]) : centre);
-      }
-      CoverageEvaluation alt = kernel.evaluate(grouped);
-      if (alt.cost < ev.cost && (!accepted || alt.cost < next.cost)) {
-        accepted = true;
-        next = std::move(alt);
-        trial = grouped;
-        alpha = 1.0;
       }
     }
     if (!accepted) {

@@ -28,13 +28,15 @@ struct CoverageResult {
   std::vector<double> cost_history; // J at the start, then after each iteration; never rising
   std::vector<std::vector<Vec3>> path;  // the positions matching each cost_history entry
   int iterations = 0;
+  int evaluations = 0;              // cost evaluations of this descent, the line search's included
   bool converged = false;
   int start = 0;                    // which start produced this result
 };
 
 // One descent from `start`: direction = the Lloyd step to the weighted centroid of each UAV's
 // responsibility region (squared) or the Weiszfeld step (travel_time), i.e. -gradient_i / h_i
-// per UAV; the step length starts at up to 1.3x the last accepted one (over-relaxation) and halves
+// per UAV, and for UAVs within a cell of each other (ERRATA note 8) the step of the group as one,
+// to its mean less its summed gradient over its summed step scale; the step length starts at up to 1.3x the last accepted one (over-relaxation) and halves
 // until J_exp falls. Positions are projected onto the domain and out of obstacles
 // (project_to_free_space: a fleet cannot hover inside an obstacle box). Every trial is projected
 // before J_exp is evaluated and accepted, so J_exp still never rises; the start is projected too
