@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "group/coverage/coverage_cost.hpp"
+#include "group/coverage/detail/travel_run_sums.hpp"
 #include "test_support.hpp"
 
 using namespace ef;
@@ -292,4 +294,53 @@ TEST(CoverageKernel, TravelTimeWithUnequalSpeedsMatchesBruteForceAndTheTree) {
     }
   }
   EXPECT_EQ(cases, 8);
+}
+
+// The travel_time integrand's two builds give the same bits on runs of every length 1..70 (every
+// remainder of the four lanes), 1..9 levels, weights with zeros, UAVs on and off the row; and both
+// agree with a plain per-cell sum to rounding.
+TEST(CoverageKernel, TravelRunSumsAreTheSameBitsInAvx2AndSse2) {
+  Rng rng(47);
+  int compared = 0;
+  for (int rep = 0; rep < 400; ++rep) {
+    const auto n = static_cast<std::size_t>(1 + rep % 70);
+    const auto levels = static_cast<std::size_t>(1 + rng.below(9));
+    std::vector<double> cx(n);
+    for (std::size_t k = 0; k < n; ++k) cx[k] = 0.05 * static_cast<double>(k) + 0.025;
+    std::vector<std::vector<double>> w(levels, std::vector<double>(n));
+    std::vector<const double*> wp;
+    std::vector<double> px(levels), e(levels);
+    for (std::size_t m = 0; m < levels; ++m) {
+      for (auto& v : w[m]) v = rng.below(4) == 0 ? 0.0 : rng.uniform(0.0, 2.0);
+      wp.push_back(w[m].data());
+      px[m] = rng.uniform(-1.0, 4.0);
+      e[m] = rng.below(3) == 0 ? 0.0 : rng.uniform(0.0, 1.0);
+    }
+    std::vector<detail::RunSums> a(levels), b(levels);
+    detail::run_sums_sse2(wp.data(), cx.data(), n, px.data(), e.data(), levels, 0.025, a.data());
+    for (std::size_t m = 0; m < levels; ++m) {
+      double sw = 0, sd = 0, sr = 0, srx = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double dx = px[m] - cx[k], d = std::sqrt(dx * dx + e[m]), r = w[m][k] / std::max(d, 0.025);
+        sw += w[m][k];
+        sd += w[m][k] * d;
+        sr += r;
+        srx += r * dx;
+      }
+      EXPECT_NEAR(a[m].w, sw, 1e-13 * (1 + sw)) << rep;
+      EXPECT_NEAR(a[m].d, sd, 1e-13 * (1 + sd)) << rep;
+      EXPECT_NEAR(a[m].r, sr, 1e-13 * (1 + sr)) << rep;
+      EXPECT_NEAR(a[m].rx, srx, 1e-13 * (1 + std::fabs(sr))) << rep;
+    }
+    if (!detail::has_avx2()) continue;
+    detail::run_sums_avx2(wp.data(), cx.data(), n, px.data(), e.data(), levels, 0.025, b.data());
+    for (std::size_t m = 0; m < levels; ++m) {
+      EXPECT_EQ(a[m].w, b[m].w) << rep << " level " << m;
+      EXPECT_EQ(a[m].d, b[m].d) << rep << " level " << m;
+      EXPECT_EQ(a[m].r, b[m].r) << rep << " level " << m;
+      EXPECT_EQ(a[m].rx, b[m].rx) << rep << " level " << m;
+    }
+    ++compared;
+  }
+  if (compared == 0) GTEST_SKIP() << "this processor has no AVX2: only the SSE2 build was checked";
 }

@@ -9,19 +9,13 @@
 #include <immintrin.h>
 
 #include "group/coverage/detail/kernel_impl.hpp"
+#include "group/coverage/detail/travel_run_sums.hpp"
 
 namespace ef::coverage {
 
-namespace {
+namespace detail {
 
-// Over the n cells of a run, per level m with the owner's px_m and e_m, d_k = sqrt((px - cx_k)^2 + e)
-// and r_k = 1 / max(d_k, floor): sum w, sum w d, sum w r and sum w r (px - cx). Four lanes, lane l
-// taking cells 4j + l in order (the last group padded with weightless cells at x = 0, which add only
-// zeros), combined as (0 + 1) + (2 + 3): AVX2 (one 4-wide register) and SSE2 (two 2-wide) do the
-// same operations on every lane, so they give the same bits.
-struct RunSums {
-  double w = 0.0, d = 0.0, r = 0.0, rx = 0.0;
-};
+namespace {
 
 RunSums combine(const double* w, const double* d, const double* r, const double* rx) {
   RunSums out;
@@ -31,6 +25,8 @@ RunSums combine(const double* w, const double* d, const double* r, const double*
   out.rx = (rx[0] + rx[1]) + (rx[2] + rx[3]);
   return out;
 }
+
+}  // namespace
 
 void run_sums_sse2(const double* const* w, const double* cx, std::size_t n, const double* px, const double* e,
                    std::size_t levels, double floor, RunSums* out) {
@@ -103,12 +99,21 @@ __attribute__((target("avx2"))) void run_sums_avx2(const double* const* w, const
   }
 }
 
+bool has_avx2() {
+  static const bool yes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return yes;
+}
+
+}  // namespace detail
+
+namespace {
+
 using RunSumsFn = void (*)(const double* const*, const double*, std::size_t, const double*, const double*,
-                           std::size_t, double, RunSums*);
-const RunSumsFn run_sums = [] {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") ? run_sums_avx2 : run_sums_sse2;
-}();
+                           std::size_t, double, detail::RunSums*);
+const RunSumsFn run_sums = detail::has_avx2() ? detail::run_sums_avx2 : detail::run_sums_sse2;
 
 }  // namespace
 
@@ -124,7 +129,7 @@ void CoverageKernel::Impl::integrate_travel_run(const Scratch::RowPlan& plan, st
     const std::size_t count = std::min(kChunk, uM - m0);
     const double* w[kChunk];
     double px[kChunk];
-    RunSums sums[kChunk];
+    detail::RunSums sums[kChunk];
     for (std::size_t j = 0; j < count; ++j) {
       w[j] = problem.density[m0 + j].data() + plan.row + offset;
       px[j] = p[static_cast<std::size_t>(plan.owner[run * uM + m0 + j])][0];
@@ -132,7 +137,7 @@ void CoverageKernel::Impl::integrate_travel_run(const Scratch::RowPlan& plan, st
     const double* e = plan.e.data() + run * uM + m0;
     run_sums(w, cx, n, px, e, count, half_cell, sums);
     for (std::size_t j = 0; j < count; ++j) {
-      const RunSums& sum = sums[j];
+      const detail::RunSums& sum = sums[j];
       if (sum.w == 0.0) continue;
       const int i = plan.owner[run * uM + m0 + j];
       const Vec3& pi = p[static_cast<std::size_t>(i)];
