@@ -73,7 +73,8 @@ void add_coverage_command(CLI::App& root, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--starts", args->request.starts, "runs: the fleet's starts plus S-1 seeded random starts")
       ->capture_default_str();
-  sub->add_option("--threads", args->request.threads, "threads of the cost kernel")->capture_default_str();
+  sub->add_option("--threads", args->request.threads, "threads of the cost kernel (0: one per hardware thread; the result is the same for any)")
+      ->capture_default_str();
   sub->callback([args, &exit_code] {
     run_coverage(*args);
     exit_code = 0;

@@ -1,6 +1,8 @@
 #include "commands/coverage_document.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "commands/point_json.hpp"
 #include "core/error.hpp"
@@ -15,7 +17,7 @@ CoverageRun run_coverage(const Scenario& scenario, const CoverageRequest& reques
   if (request.max_iterations < 0) throw InputError("--max-iterations: must be a whole number >= 0");
   if (!std::isfinite(request.tolerance) || request.tolerance < 0.0) throw InputError("--tolerance: must be a finite number >= 0");
   if (request.starts < 1) throw InputError("--starts: must be at least 1");
-  if (request.threads < 1) throw InputError("--threads: must be at least 1");
+  if (request.threads < 0) throw InputError("--threads: must be a whole number >= 0 (0: every hardware thread)");
   CoverageRun run;
   run.problem = coverage::make_coverage_problem(scenario);
   std::vector<Vec3> start;
@@ -25,7 +27,7 @@ CoverageRun run_coverage(const Scenario& scenario, const CoverageRequest& reques
   options.tolerance = request.tolerance;
   options.starts = request.starts;
   options.seed = scenario.seed;
-  options.threads = request.threads;
+  options.threads = request.threads > 0 ? request.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run.result = coverage::optimise_coverage(run.problem, start, options);
 
   const int dims = scenario.grid.dims();

@@ -16,7 +16,7 @@ struct CoverageRequest {
   int max_iterations = coverage::OptimiserOptions{}.max_iterations;
   double tolerance = coverage::OptimiserOptions{}.tolerance;
   int starts = coverage::OptimiserOptions{}.starts;
-  int threads = 1;
+  int threads = 0;  // threads of the cost kernel; 0: one per hardware thread (the result is the same)
 };
 
 struct CoverageRun {

@@ -369,7 +369,7 @@ PYBIND11_MODULE(eventfleet, m) {
   m.def("coverage", &coverage, py::arg("scenario"), py::kw_only(),
         py::arg("max_iterations") = ef::commands::CoverageRequest{}.max_iterations,
         py::arg("tolerance") = ef::commands::CoverageRequest{}.tolerance, py::arg("starts") = ef::commands::CoverageRequest{}.starts,
-        py::arg("threads") = 1, py::arg("out") = py::none(), "`eventfleet coverage SCENARIO --json [--out DIR]`");
+        py::arg("threads") = 0, py::arg("out") = py::none(), "`eventfleet coverage SCENARIO --json [--out DIR]`");
   m.def("plan", &plan, py::arg("scenario") = py::none(), py::kw_only(), py::arg("to") = py::none(),
         py::arg("from_") = py::none(), py::arg("map") = py::none(), py::arg("scen") = py::none(), py::arg("out") = py::none(),
         "`eventfleet plan SCENARIO [--from X,Y] --to X,Y --json`, or `plan --map F --scen F --json` (map=, scen=)");

@@ -79,3 +79,22 @@ TEST(CoverageCli, BadInputExitsTwo) {
   EXPECT_EQ(run("coverage " + kFig3 + " --starts 0").status, 2);
   EXPECT_EQ(run("coverage " + kFig3 + " --max-iterations x").status, 2);
 }
+
+// The kernel's threads change no result: one, two, three and the default (one per hardware thread) give
+// the same document, on a grid large enough (400 x 400) for the kernel to start more than one.
+TEST(CoverageCli, ThreadsChangeNoResult) {
+  const auto file = std::filesystem::temp_directory_path() / "ef_coverage_cli_threads.yaml";
+  {
+    std::ofstream out(file);
+    out << "version: 1\nseed: 3\ndomain: {bounds: [[0, 8], [0, 8]], cells: [400, 400]}\n"
+           "demand:\n  - {uavs: 1, rate: 0.02, density: uniform}\n"
+           "  - {uavs: 2, rate: 0.01, density: {gaussians: [{mean: [5, 3], sigma: [1.5, 1.5], weight: 1}]}}\n"
+           "cost: {kind: travel_time}\nfleet: {count: 12}\n";
+  }
+  const std::string base = "coverage " + file.string() + " --json --starts 1 --max-iterations 8";
+  const CliRun a = run(base);
+  ASSERT_EQ(a.status, 0);
+  for (const char* t : {" --threads 1", " --threads 2", " --threads 3"}) EXPECT_EQ(run(base + t).out, a.out) << t;
+  EXPECT_EQ(run(base + " --threads -1").status, 2);
+  std::filesystem::remove(file);
+}
