@@ -15,8 +15,10 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include "core/rng.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "vehicle/quadcopter.hpp"
+#include "vehicle/quadcopter_batch.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -135,6 +137,50 @@ void BM_DynamicsGenericVectorXdRK4(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_DynamicsGenericVectorXdRK4);
+
+// Work: the dynamics of a fleet of 100 vehicles, one 1 ms RK4 step each per iteration: arg 0 steps
+// them one by one (Quadcopter::step), arg 1 four at a time (step_quadcopters), the same result.
+void BM_FleetDynamicsRK4(benchmark::State& state) {
+  const std::size_t n = 100;
+  std::vector<vehicle::Quadcopter> fleet;
+  Rng rng(5);
+  for (std::size_t k = 0; k < n; ++k) {
+    fleet.emplace_back(vehicle::crazyflie2());
+    fleet.back().reset_hover(Vec3(rng.uniform(0, 50), rng.uniform(0, 50), 1.0));
+  }
+  std::vector<vehicle::QuadcopterStateVector> start;
+  for (const auto& q : fleet) start.push_back(q.state_vector());
+  std::vector<vehicle::RotorVector> commands(n);
+  for (auto& c : commands)
+    for (int i = 0; i < 4; ++i) c[i] = fleet[0].params().hover_rotor_speed() * rng.uniform(0.999, 1.001);
+  std::vector<vehicle::Quadcopter*> quads;
+  std::vector<const vehicle::RotorVector*> command_ptrs;
+  for (std::size_t k = 0; k < n; ++k) {
+    quads.push_back(&fleet[k]);
+    command_ptrs.push_back(&commands[k]);
+  }
+  const bool batched = state.range(0) != 0;
+  int steps = 0;
+  const long before = allocations.load();
+  for (auto _ : state) {
+    if (batched)
+      vehicle::step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3);
+    else
+      for (std::size_t k = 0; k < n; ++k) fleet[k].step(commands[k], 1e-3);
+    if (++steps == 5000) {
+      steps = 0;
+      for (std::size_t k = 0; k < n; ++k) fleet[k].set_state_vector(start[k]);
+    }
+    benchmark::DoNotOptimize(fleet.data());
+  }
+  state.counters["allocs_per_step"] =
+      static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations() * n);
+  // Seconds per vehicle step (printed with its SI prefix: 45n = 45 ns).
+  state.counters["per_vehicle_step"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+}
+BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1);
 
 }  // namespace
 

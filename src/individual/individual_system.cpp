@@ -35,16 +35,21 @@ IndividualSystem::IndividualSystem(int vehicle, std::string id, const Individual
 }
 
 void IndividualSystem::step(const Setpoint& setpoint) {
+  if (!begin_step(setpoint)) return;
+  auto& quad = stack_.physics();
+  const int substeps = stack_.physics_substeps();
+  for (int k = 0; k < substeps; ++k) quad.step(stack_.rotor_command(), control::FlightStack::step_seconds / substeps);
+  stack_.end_step();
+}
+
+bool IndividualSystem::begin_step(const Setpoint& setpoint) {
   if (wind_) stack_.set_air_velocity(wind_->advance(stack_.time() + control::FlightStack::step_seconds));
   if (sensor_) {
     const VehicleState s = stack_.state();
     const auto& m = sensor_->update(s.position, s.velocity);
     stack_.set_measurement(m.position, m.velocity);
   }
-  if (link_up_)
-    stack_.step(setpoint);
-  else
-    stack_.step_without_setpoint();
+  return link_up_ ? stack_.begin_step(setpoint) : stack_.begin_step_without_setpoint();
 }
 
 void IndividualSystem::set_rotor_efficiency(int rotor, double efficiency) {

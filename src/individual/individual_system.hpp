@@ -62,6 +62,11 @@ class IndividualSystem {
   // One 1 ms step of the flight stack (controllers + dynamics) with the (filtered) set-point, in the wind,
   // the position loop flying on the measurement.
   void step(const Setpoint& setpoint);
+  // The same step in parts, for stepping a fleet's physics together (control/flight_stack.hpp,
+  // begin_step): step() is begin_step, then (if it returned true) the flight stack's physics, then end_step.
+  bool begin_step(const Setpoint& setpoint);
+  void end_step() { stack_.end_step(); }
+  control::FlightStack& flight_stack() { return stack_; }
 
   // The true state (what the metrics, the arrivals and the Group System see).
   VehicleState state() const {

@@ -27,6 +27,7 @@
 #include "individual/planning/flight_path.hpp"
 #include "sim/event_source.hpp"
 #include "sim/separation_watch.hpp"
+#include "vehicle/quadcopter_batch.hpp"
 
 namespace ef::sim {
 
@@ -76,6 +77,10 @@ struct Mission::Impl {
   avoidance::SafetyFilter filter;
   group::GroupSystem group;
   std::vector<individual::IndividualSystem> uavs;
+  // One step's batch of physics (step_once), kept to spare the allocations.
+  std::vector<std::size_t> batch_vehicles;
+  std::vector<vehicle::Quadcopter*> batch_quads;
+  std::vector<const vehicle::RotorVector*> batch_commands;
   planning::GridFlightPlanner planner;
   EventSource source;
   std::vector<std::string> event_sources;  // per event id: "scripted", "poisson" or "external"
@@ -365,8 +370,28 @@ struct Mission::Impl {
     if (steps % kGroupPeriod == 0) group_tick();
     if (steps % kControlPeriod == 0) control_tick();
     const auto t0 = Clock::now();
-    // Vehicles that are landing ignore set-points but still fly their descent.
-    for (std::size_t k = 0; k < flying.size(); ++k) uavs[flying[k]].step(setpoints[k]);
+    // Vehicles that are landing ignore set-points but still fly their descent. The controllers one by
+    // one, then the physics of the whole fleet together, four vehicles at a time (the same result).
+    batch_vehicles.clear();
+    batch_quads.clear();
+    batch_commands.clear();
+    for (std::size_t k = 0; k < flying.size(); ++k) {
+      auto& uav = uavs[flying[k]];
+      if (!uav.begin_step(setpoints[k])) continue;
+      auto& stack = uav.flight_stack();
+      if (stack.physics_substeps() != 1) {
+        for (int s = 0; s < stack.physics_substeps(); ++s)
+          stack.physics().step(stack.rotor_command(), control::FlightStack::step_seconds / stack.physics_substeps());
+        stack.end_step();
+        continue;
+      }
+      batch_vehicles.push_back(flying[k]);
+      batch_quads.push_back(&stack.physics());
+      batch_commands.push_back(&stack.rotor_command());
+    }
+    vehicle::step_quadcopters(batch_quads.data(), batch_commands.data(), batch_quads.size(),
+                              control::FlightStack::step_seconds);
+    for (const std::size_t v : batch_vehicles) uavs[v].end_step();
     times.dynamics += seconds_since(t0);
     if (!watch.idle()) {
       for (std::size_t k = 0; k < flying.size(); ++k) watch_positions[flying[k]] = uavs[flying[k]].state().position;

@@ -12,6 +12,8 @@
 
 namespace ef::vehicle {
 
+struct QuadcopterLanes;
+
 // The integrated state, flat: position xi (3), velocity (3), attitude quaternion (w, x, y, z) (4),
 // body rates Omega (3), rotor speeds omega_i (4).
 using QuadcopterStateVector = Eigen::Matrix<double, 17, 1>;
@@ -79,6 +81,7 @@ class Quadcopter {
   RotorVector clamp_command(const RotorVector& rotor_speed_command) const;
 
  private:
+  friend struct QuadcopterLanes;  // quadcopter_batch.cpp: reads the model's constants, writes x_
   QuadcopterParams params_;
   Mixer mixer_;
   Vec3 air_ = Vec3::Zero();

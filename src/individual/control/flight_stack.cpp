@@ -149,13 +149,27 @@ void FlightStack::supervise(bool received) {
   }
 }
 
+bool FlightStack::begin_step(const Setpoint& setpoint) {
+  last_setpoint_ = setpoint;
+  return begin(setpoint, true);
+}
+
+bool FlightStack::begin_step_without_setpoint() { return begin(last_setpoint_, false); }
+
 void FlightStack::advance(const Setpoint& given, bool received) {
+  if (!begin(given, received)) return;
+  const double h = step_seconds / physics_substeps_;
+  for (int k = 0; k < physics_substeps_; ++k) quad_.step(mix_.rotor_speed, h);
+  end_step();
+}
+
+bool FlightStack::begin(const Setpoint& given, bool received) {
   supervise(received);
   const Setpoint& setpoint = holding_ && mode_ == FlightMode::flying ? hold_setpoint_ : given;
   switch (mode_) {
     case FlightMode::landed:
       ++steps_;
-      return;
+      return false;
     case FlightMode::disarmed:
       break;
     case FlightMode::landing: {
@@ -172,8 +186,10 @@ void FlightStack::advance(const Setpoint& given, bool received) {
       control_step(setpoint);
       break;
   }
-  const double h = step_seconds / physics_substeps_;
-  for (int k = 0; k < physics_substeps_; ++k) quad_.step(mix_.rotor_speed, h);
+  return true;
+}
+
+void FlightStack::end_step() {
   ++steps_;
 
   // Touch-down: a landing vehicle within 2 cm of the ground, or a disarmed one reaching it, stops there.

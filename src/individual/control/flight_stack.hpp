@@ -66,6 +66,17 @@ class FlightStack {
   // Advances exactly 1 ms with none (the link to whoever sends set-points is down): the stack flies the
   // last one it got until the supervisor's watchdog holds it, then lands it.
   void step_without_setpoint();
+  // The same step in three parts, so that a fleet's physics can be stepped together
+  // (vehicle/quadcopter_batch.hpp): begin_step does all that step() does before the physics and says
+  // whether the physics runs now (not for a landed vehicle, whose step is then complete); if so the
+  // caller steps physics() physics_substeps() times by step_seconds / physics_substeps() with
+  // rotor_command(), then calls end_step(). begin_step + the physics + end_step is exactly step().
+  bool begin_step(const Setpoint& setpoint);
+  bool begin_step_without_setpoint();
+  void end_step();
+  vehicle::Quadcopter& physics() { return quad_; }
+  const vehicle::RotorVector& rotor_command() const { return mix_.rotor_speed; }
+  int physics_substeps() const { return physics_substeps_; }
   // The on-board supervisor (watchdog, tumble detection, saturation). What it decides is carried out
   // here: a hold, a landing (mode landing), or cut motors (mode disarmed).
   const Supervisor& supervisor() const { return supervisor_; }
@@ -100,6 +111,7 @@ class FlightStack {
  private:
   void control_step(const Setpoint& setpoint);
   void advance(const Setpoint& setpoint, bool received);
+  bool begin(const Setpoint& setpoint, bool received);
   void supervise(bool received);
 
   ControlGains gains_;
