@@ -182,6 +182,55 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
 }
 BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1);
 
+// Work: a fleet of 100 flight stacks (controllers and dynamics), one 1 ms step each per iteration,
+// flying a lissajous reference each from its own phase: arg 0 steps them one by one
+// (FlightStack::step), arg 1 runs the controllers one by one and the physics four at a time
+// (begin_step, step_quadcopters, end_step), as the mission does; the same result.
+void BM_FleetFlightStacks(benchmark::State& state) {
+  const std::size_t n = 100;
+  const std::vector<Setpoint> ref = lissajous(20000);
+  std::vector<control::FlightStack> fleet;
+  fleet.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    fleet.emplace_back(vehicle::crazyflie2());
+    fleet.back().reset_hover(ref[(k * 197) % ref.size()].position);
+  }
+  std::vector<vehicle::Quadcopter*> quads;
+  std::vector<const vehicle::RotorVector*> commands;
+  std::vector<std::size_t> stepped;
+  quads.reserve(n);
+  commands.reserve(n);
+  stepped.reserve(n);
+  const bool batched = state.range(0) != 0;
+  std::size_t t = 0;
+  const long before = allocations.load();
+  for (auto _ : state) {
+    if (batched) {
+      quads.clear();
+      commands.clear();
+      stepped.clear();
+      for (std::size_t k = 0; k < n; ++k)
+        if (fleet[k].begin_step(ref[(t + k * 197) % ref.size()])) {
+          quads.push_back(&fleet[k].physics());
+          commands.push_back(&fleet[k].rotor_command());
+          stepped.push_back(k);
+        }
+      vehicle::step_quadcopters(quads.data(), commands.data(), quads.size(), control::FlightStack::step_seconds);
+      for (const std::size_t k : stepped) fleet[k].end_step();
+    } else {
+      for (std::size_t k = 0; k < n; ++k) fleet[k].step(ref[(t + k * 197) % ref.size()]);
+    }
+    if (++t == ref.size()) t = 0;
+    benchmark::DoNotOptimize(fleet.data());
+  }
+  state.counters["allocs_per_step"] =
+      static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations() * n);
+  state.counters["per_vehicle_step"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+}
+BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1);
+
 }  // namespace
 
 BENCHMARK_MAIN();
