@@ -129,12 +129,14 @@ BENCHMARK(BM_DynamicsOnly100);
 
 // Re-coverage after one UAV leaves, on the coarse grid the mission runs it on (group/coverage/coarsen.hpp,
 // 200 x 200 -> 50 x 50): one warm-started batch of 4 iterations (what the mission runs per group tick)
-// against a cold optimisation from the starts. Counters: the cost reached, relative to the warm start's
+// against a cold optimisation from the starts; squared (the scenario's cost) and travel_time, and the
+// warm travel_time batch on the full 200 x 200 grid. Counters: the cost reached, relative to the warm start's
 // converged optimum (1 = as good).
-void BM_Recoverage(benchmark::State& state, bool warm) {
+void BM_Recoverage(benchmark::State& state, bool warm, ef::CostKind kind, bool coarse = true) {
   const auto sc = fleet100();
-  auto problem = ef::coverage::coarsen(ef::coverage::make_coverage_problem(sc));
-  problem.speeds.clear();  // squared cost: speeds unused, and one UAV leaves below
+  auto problem = coarse ? ef::coverage::coarsen(ef::coverage::make_coverage_problem(sc)) : ef::coverage::make_coverage_problem(sc);
+  problem.cost = kind;
+  problem.speeds.clear();  // speeds unused by squared, all 1 for travel_time; one UAV leaves below
   std::vector<ef::Vec3> starts;
   for (const auto& v : sc.vehicles) starts.push_back(v.start);
   ef::coverage::OptimiserOptions opt;
@@ -161,8 +163,13 @@ void BM_Recoverage(benchmark::State& state, bool warm) {
   state.counters["cells"] = static_cast<double>(problem.grid.size());
   state.counters["cost_vs_converged"] = best > 0.0 ? cost / best : 0.0;
 }
-BENCHMARK_CAPTURE(BM_Recoverage, warm_batch, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Recoverage, cold, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Recoverage, warm_batch, true, ef::CostKind::squared)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Recoverage, cold, false, ef::CostKind::squared)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Recoverage, warm_batch_travel_time, true, ef::CostKind::travel_time)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Recoverage, cold_travel_time, false, ef::CostKind::travel_time)->Unit(benchmark::kMillisecond);
+// The same warm batch on the scenario's own 200 x 200 grid.
+BENCHMARK_CAPTURE(BM_Recoverage, warm_batch_travel_time_200x200, true, ef::CostKind::travel_time, false)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 BENCHMARK_MAIN();
