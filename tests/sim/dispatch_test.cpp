@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -37,7 +38,63 @@ std::pair<double, double> brute_force(const std::vector<std::vector<double>>& co
   return best;
 }
 
+// Kuhn's augmenting paths, written plainly: can every column get its own row among pairs <= limit?
+bool kuhn_perfect(const std::vector<std::vector<double>>& cost, double limit) {
+  const std::size_t rows = cost.size(), cols = cost[0].size();
+  std::vector<int> owner(rows, -1);
+  for (std::size_t c = 0; c < cols; ++c) {
+    std::vector<char> seen(rows, 0);
+    std::function<bool(std::size_t)> try_col = [&](std::size_t col) {
+      for (std::size_t r = 0; r < rows; ++r) {
+        if (!(cost[r][col] <= limit) || seen[r]) continue;
+        seen[r] = 1;
+        if (owner[r] < 0 || try_col(static_cast<std::size_t>(owner[r]))) {
+          owner[r] = static_cast<int>(col);
+          return true;
+        }
+      }
+      return false;
+    };
+    if (!try_col(c)) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+// Larger instances than brute force can take (up to 120 rows, with forbidden pairs and ties): the
+// bottleneck is the smallest cost value at which the plain augmenting-path test finds a perfect
+// matching, scanned value by value.
+TEST(Assignment, BottleneckMatchesThePlainMatchingOnLargeInstances) {
+  Rng rng(12);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 60; ++trial) {
+    const std::size_t rows = 2 + rng.below(119);
+    const std::size_t cols = 1 + rng.below(rows);
+    std::vector<std::vector<double>> cost(rows, std::vector<double>(cols));
+    std::vector<double> values;
+    for (auto& r : cost)
+      for (double& v : r) {
+        v = rng.below(10) == 0 ? inf : std::floor(rng.uniform(0, trial % 2 ? 30 : 1000));
+        if (std::isfinite(v)) values.push_back(v);
+      }
+    std::sort(values.begin(), values.end());
+    values.erase(std::unique(values.begin(), values.end()), values.end());
+    double want = inf;
+    for (const double v : values)
+      if (kuhn_perfect(cost, v)) {
+        want = v;
+        break;
+      }
+    const auto got = bottleneck_assignment(cost);
+    ASSERT_EQ(got.feasible, std::isfinite(want)) << "trial " << trial << ", " << rows << " x " << cols;
+    if (!got.feasible) continue;
+    EXPECT_EQ(got.bottleneck, want) << "trial " << trial << ", " << rows << " x " << cols;
+    std::vector<int> used = got.row_of;
+    std::sort(used.begin(), used.end());
+    EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end()) << "a row used twice";
+  }
+}
 
 TEST(Assignment, BottleneckMatchesBruteForce) {
   Rng rng(11);

@@ -12,32 +12,95 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Kuhn's augmenting paths: can every column be matched using only pairs with cost <= limit?
+// Can every column be matched to its own row using only pairs with cost <= limit? Hopcroft and Karp's
+// maximum matching (SIAM J. Comput. 2(4), 1973): O(E sqrt(V)) on the pairs under the limit, which a
+// fleet of a thousand needs (one augmenting search per column from scratch was O(V E) and took most
+// of a 1000-UAV mission's time). Only the yes or no is used, so the matching found does not matter.
 bool perfect_under(const std::vector<std::vector<double>>& cost, std::size_t cols, double limit) {
   const std::size_t rows = cost.size();
-  std::vector<int> col_of_row(rows, -1);
-  std::vector<int> visited(rows, -1);
+  if (cols > rows) return false;
+  // The pairs under the limit, column by column (compressed rows of the transposed matrix).
+  std::vector<int> start(cols + 1, 0);
+  for (const auto& row : cost)
+    for (std::size_t c = 0; c < cols; ++c)
+      if (row[c] <= limit) ++start[c + 1];
   for (std::size_t c = 0; c < cols; ++c) {
-    // Iterative DFS would be longer; the recursion depth is at most cols.
-    struct Search {
-      const std::vector<std::vector<double>>& cost;
-      double limit;
+    if (start[c + 1] == 0) return false;  // a column no row can take
+    start[c + 1] += start[c];
+  }
+  std::vector<int> adjacent(static_cast<std::size_t>(start[cols]));
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < cols; ++c)
+        if (cost[r][c] <= limit) adjacent[static_cast<std::size_t>(fill[c]++)] = static_cast<int>(r);
+  }
+  std::vector<int> row_of_col(cols, -1), col_of_row(rows, -1);
+  // A greedy start: most columns find a free row at once.
+  std::size_t matched = 0;
+  for (std::size_t c = 0; c < cols; ++c)
+    for (int k = start[c]; k < start[c + 1]; ++k) {
+      const int r = adjacent[static_cast<std::size_t>(k)];
+      if (col_of_row[static_cast<std::size_t>(r)] < 0) {
+        col_of_row[static_cast<std::size_t>(r)] = static_cast<int>(c);
+        row_of_col[c] = r;
+        ++matched;
+        break;
+      }
+    }
+  constexpr int kFar = std::numeric_limits<int>::max();
+  std::vector<int> layer(cols), queue(cols), next_edge(cols);
+  while (matched < cols) {
+    // Breadth first from the free columns: layer[c] = length of the shortest alternating path to c.
+    std::size_t head = 0, tail = 0;
+    for (std::size_t c = 0; c < cols; ++c) {
+      layer[c] = row_of_col[c] < 0 ? 0 : kFar;
+      if (row_of_col[c] < 0) queue[tail++] = static_cast<int>(c);
+    }
+    int free_at = kFar;  // the layer at which a free row is first reached
+    while (head < tail) {
+      const auto c = static_cast<std::size_t>(queue[head++]);
+      if (layer[c] >= free_at) continue;
+      for (int k = start[c]; k < start[c + 1]; ++k) {
+        const int owner = col_of_row[static_cast<std::size_t>(adjacent[static_cast<std::size_t>(k)])];
+        if (owner < 0) {
+          free_at = std::min(free_at, layer[c] + 1);
+        } else if (layer[static_cast<std::size_t>(owner)] == kFar) {
+          layer[static_cast<std::size_t>(owner)] = layer[c] + 1;
+          queue[tail++] = owner;
+        }
+      }
+    }
+    if (free_at == kFar) return false;  // no augmenting path: the matching is maximum and not perfect
+    // Depth first along the layers, vertex-disjoint shortest augmenting paths.
+    for (std::size_t c = 0; c < cols; ++c) next_edge[c] = start[c];
+    struct Augment {
+      const std::vector<int>& start;
+      const std::vector<int>& adjacent;
+      std::vector<int>& layer;
+      std::vector<int>& next_edge;
+      std::vector<int>& row_of_col;
       std::vector<int>& col_of_row;
-      std::vector<int>& visited;
-      int stamp;
-      bool run(std::size_t col) {
-        for (std::size_t r = 0; r < cost.size(); ++r) {
-          if (!(cost[r][col] <= limit) || visited[r] == stamp) continue;
-          visited[r] = stamp;
-          if (col_of_row[r] < 0 || run(static_cast<std::size_t>(col_of_row[r]))) {
-            col_of_row[r] = static_cast<int>(col);
+      int free_at;
+      bool run(std::size_t c) {
+        for (int& k = next_edge[c]; k < start[c + 1]; ++k) {
+          const int r = adjacent[static_cast<std::size_t>(k)];
+          const int owner = col_of_row[static_cast<std::size_t>(r)];
+          const bool ends = owner < 0 && layer[c] + 1 == free_at;
+          if (ends || (owner >= 0 && layer[static_cast<std::size_t>(owner)] == layer[c] + 1 &&
+                       run(static_cast<std::size_t>(owner)))) {
+            col_of_row[static_cast<std::size_t>(r)] = static_cast<int>(c);
+            row_of_col[c] = r;
+            ++k;
             return true;
           }
         }
+        layer[c] = kFar;  // a dead end in this phase
         return false;
       }
-    } search{cost, limit, col_of_row, visited, static_cast<int>(c)};
-    if (!search.run(c)) return false;
+    } augment{start, adjacent, layer, next_edge, row_of_col, col_of_row, free_at};
+    for (std::size_t c = 0; c < cols; ++c)
+      if (row_of_col[c] < 0 && augment.run(c)) ++matched;
   }
   return true;
 }
