@@ -34,7 +34,8 @@ class MissionMeter {
   // A vehicle's position at a control tick: adds the distance flown since its last one.
   void moved(std::size_t vehicle, const Vec3& position);
   // A sample: every pair of vehicles with counted[i] != 0 is checked against the separation, and the
-  // trajectory (when recorded) takes every vehicle's position.
+  // trajectory (when recorded) takes every vehicle's position. O(n) for a spread-out fleet (pairs are
+  // sought in buckets of the smallest distance so far), the figures those of all pairs.
   void sample(double time, const std::vector<Vec3>& positions, const std::vector<std::uint8_t>& counted);
 
   // The smallest centre-to-centre distance seen (infinity before any pair).
@@ -52,6 +53,7 @@ class MissionMeter {
   double min_separation_ = std::numeric_limits<double>::infinity();
   int violations_ = 0;
   std::vector<TrajectorySample> trajectory_;
+  std::vector<int> head_, next_;  // sample(): the buckets' lists, kept between samples
 };
 
 }  // namespace ef::sim

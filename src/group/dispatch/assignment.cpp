@@ -191,12 +191,40 @@ AssignmentResult bottleneck_assignment(const std::vector<std::vector<double>>& c
     return result;
   }
   if (cols > rows) return result;
+  // The threshold lies in [lo, hi]: every column needs a row at most lo away (lo = the largest of the
+  // columns' smallest costs), and a greedy assignment (each column in turn takes its cheapest free row),
+  // when it completes, is a perfect matching within its own largest cost hi. Only the values in
+  // between need sorting (at 1000 UAVs, a few instead of a million).
+  double lo_bound = 0.0, hi_bound = 0.0;
+  {
+    std::vector<char> taken(rows, 0);
+    bool complete = true;
+    for (std::size_t c = 0; c < cols; ++c) {
+      double best = kInf, best_free = kInf;
+      std::size_t pick = rows;
+      for (std::size_t r = 0; r < rows; ++r) {
+        const double v = cost[r][c];
+        best = std::min(best, v);
+        if (!taken[r] && v < best_free) {
+          best_free = v;
+          pick = r;
+        }
+      }
+      lo_bound = std::max(lo_bound, best);
+      if (pick == rows || !std::isfinite(best_free)) {
+        complete = false;
+      } else {
+        taken[pick] = 1;
+        hi_bound = std::max(hi_bound, best_free);
+      }
+    }
+    if (!complete) hi_bound = kInf;
+  }
   std::vector<double> values;
-  values.reserve(rows * cols);
   for (const auto& row : cost) {
     assert(row.size() == cols);
     for (double v : row)
-      if (std::isfinite(v)) values.push_back(v);
+      if (std::isfinite(v) && v >= lo_bound && v <= hi_bound) values.push_back(v);
   }
   std::sort(values.begin(), values.end());
   values.erase(std::unique(values.begin(), values.end()), values.end());
