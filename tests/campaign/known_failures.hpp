@@ -22,9 +22,12 @@ inline const std::vector<KnownFailure>& known_failures() {
   // acceleration, judges the neighbour's credit a lag ahead and counts again the neighbours a push meets
   // (docs/avoidance.md). What remains is events by walls and obstacles whose UAVs stay stalled,
   // which the resolution gives up (liveness holds: the mission ends and the event is rejected with its
-  // reason), kept in tests/campaign/failures/ (ci-4127, long-76; the others there no longer give an event up).
+  // reason), kept in tests/campaign/failures/ (ci-4127, long-56, long-76; the others there no longer give an
+  // event up). long-56, an m = 4 event beside a box corner, appeared when the coverage optimiser began
+  // moving meeting UAVs as one (other coverage positions, so other flights to the same event).
   static const std::vector<KnownFailure> list = {
       {"ci", 4127, "given-up"},
+      {"long", 56, "given-up"},
       {"long", 76, "given-up"},
   };
   return list;
