@@ -138,6 +138,15 @@ void BM_DynamicsGenericVectorXdRK4(benchmark::State& state) {
 }
 BENCHMARK(BM_DynamicsGenericVectorXdRK4);
 
+// The fleet benchmarks' counters: allocations and seconds per vehicle step (printed with its SI prefix:
+// 45n = 45 ns), n vehicles stepped per iteration since the allocation count `before`.
+void report_fleet(benchmark::State& state, std::size_t n, long before) {
+  const double steps = static_cast<double>(n) * static_cast<double>(state.iterations());
+  state.counters["allocs_per_step"] = static_cast<double>(allocations.load() - before) / steps;
+  state.counters["per_vehicle_step"] = benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+}
+
 // Work: the dynamics of a fleet of 100 vehicles, one 1 ms RK4 step each per iteration: arg 0 steps
 // them one by one (Quadcopter::step), arg 1 four at a time (step_quadcopters), the same result.
 void BM_FleetDynamicsRK4(benchmark::State& state) {
@@ -173,12 +182,7 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(fleet.data());
   }
-  state.counters["allocs_per_step"] =
-      static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations() * n);
-  // Seconds per vehicle step (printed with its SI prefix: 45n = 45 ns).
-  state.counters["per_vehicle_step"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
-                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+  report_fleet(state, n, before);
 }
 BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1);
 
@@ -223,11 +227,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
     if (++t == ref.size()) t = 0;
     benchmark::DoNotOptimize(fleet.data());
   }
-  state.counters["allocs_per_step"] =
-      static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations() * n);
-  state.counters["per_vehicle_step"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
-                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(n));
+  report_fleet(state, n, before);
 }
 BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1);
 
