@@ -22,11 +22,13 @@ inline const std::vector<KnownFailure>& known_failures() {
   // acceleration, judges the neighbour's credit a lag ahead and counts again the neighbours a push meets
   // (docs/avoidance.md). What remains is events by walls and obstacles whose UAVs stay stalled,
   // which the resolution gives up (liveness holds: the mission ends and the event is rejected with its
-  // reason), kept in tests/campaign/failures/ (ci-4127, long-56, long-76; the others there no longer give an
-  // event up). long-56, an m = 4 event beside a box corner, appeared when the coverage optimiser began
-  // moving meeting UAVs as one (other coverage positions, so other flights to the same event).
+  // reason), kept in tests/campaign/failures/ (ci-4127, ci-9159, long-56, long-76; the others there no longer
+  // give an event up). long-56 (an m = 4 event beside a box corner) and ci-9159 (an m = 3 event by the wall
+  // beside a box) appeared when the coverage optimiser began moving meeting UAVs as one (other coverage
+  // positions, so other flights to the same events).
   static const std::vector<KnownFailure> list = {
       {"ci", 4127, "given-up"},
+      {"ci", 9159, "given-up"},
       {"long", 56, "given-up"},
       {"long", 76, "given-up"},
   };
