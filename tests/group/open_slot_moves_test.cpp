@@ -115,3 +115,57 @@ TEST(OpenSlot, ASlotALandedUavSitsOnMovesBeforeTheNextUavIsSent) {
   std::printf("[ open slot ] %d moved off a landed UAV, %d stayed (the UAV landed beyond the spacing), %d waiting\n",
               moved, stayed, waited);
 }
+
+// A faulted scenario's wider ring (ring and slot spacing 0.69 m, the avoidance's widened safety distance):
+// an m = 3 event whose first UAV lands exactly on its slot. The open slot must move within one separation
+// of that ring; the normative ring's narrower band holds no point 0.69 m from the landed UAV and both other
+// slots, and the event waited for ever there (a 100-UAV soak never ended). With UAVs out of service all
+// round it, no point can ever keep the spacing: the event is rejected instead of waiting for ever.
+TEST(OpenSlot, TheWiderRingOfAFaultedScenarioFindsRoomOrTheEventIsRejected) {
+  constexpr double kWide = 0.69;
+  const Grid grid(2, {0, 0, 0}, {10, 10, 0}, {40, 40, 1});
+  const FreeSpace space(grid, {}, kClearance);
+  const Vec3 centre(5.0, 5.0, 0.0);
+  for (const bool surrounded : {false, true}) {
+    DispatchConfig config{kSeparation, 1.0, QueuePolicy::wait, kWide};
+    config.ring_spacing = kWide;
+    EventHandling handling(grid, config, space);
+    ASSERT_FALSE(handling.submit(Event{0, 0.0, centre, 3}, 4));
+    FleetStatus fleet;
+    for (int v = 0; v < 4; ++v) fleet.positions.push_back(Vec3(1.0 + 2.0 * v, 1.0, 0.0));
+    fleet.free = {true, true, true, false};
+    fleet.active = {true, true, true, true};
+    const auto first = handling.dispatch(fleet);
+    ASSERT_EQ(first.assignments.size(), 1u);
+    const Assignment& a = first.assignments[0];
+    const double ring = a.slots.empty() ? 0.0 : (a.slots[0] - centre).norm();
+    EXPECT_NEAR(ring, kWide / std::sqrt(3.0), 1e-9);  // the wider ring
+    const int failed = a.vehicles[0];
+    for (const int v : a.vehicles) fleet.free[static_cast<std::size_t>(v)] = false;
+    fleet.active[static_cast<std::size_t>(failed)] = false;
+    fleet.positions[static_cast<std::size_t>(failed)] = a.slots[0];  // landed on its slot
+    if (surrounded)
+      for (int k = 0; k < 16; ++k) {  // landed UAVs all round, 0.75 m out
+        const double angle = 6.283185307179586 * k / 16.0;
+        fleet.positions.push_back(centre + 0.75 * Vec3(std::cos(angle), std::sin(angle), 0.0));
+        fleet.free.push_back(false);
+        fleet.active.push_back(false);
+      }
+    fleet.free[3] = true;  // the spare
+    handling.reopen(0, failed);
+    const auto second = handling.dispatch(fleet);
+    if (surrounded) {
+      EXPECT_TRUE(second.assignments.empty());
+      ASSERT_EQ(second.rejected.size(), 1u) << "an event no point will ever fit must not wait for ever";
+      EXPECT_EQ(second.rejected[0].first, 0);
+      continue;
+    }
+    ASSERT_EQ(second.assignments.size(), 1u) << "the open slot found no room";
+    const Assignment& b = second.assignments[0];
+    ASSERT_EQ(b.vehicles, std::vector<int>{3});
+    const Vec3 now = b.slots[0];
+    EXPECT_GE((now - a.slots[0]).norm(), kWide - 1e-9);  // from the landed UAV
+    for (std::size_t s = 1; s < a.slots.size(); ++s) EXPECT_GE((now - a.slots[s]).norm(), kWide - 1e-9);
+    EXPECT_LE((now - centre).norm(), ring + kSeparation + 1e-9);  // within one separation of the ring
+  }
+}

@@ -188,9 +188,21 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
     }
     if (!unclaimed) {
       // A partly held event (one of its UAVs failed, say): an open slot that a UAV out of service now
-      // takes moves to the nearest place that keeps the spacing. Until there is one, the event waits.
+      // takes moves to the nearest place that keeps the spacing, within one separation of the event's
+      // ring (the ring it was placed with: wider in a faulted scenario). Until there is one, the event
+      // waits; where the UAVs out of service and the event's own other slots alone leave none, it would
+      // wait for ever, and is rejected (as an unclaimed event is).
       const double spacing = std::max(config_.separation, config_.slot_spacing);
-      bool placed = true;
+      const double ring = std::max(config_.separation, config_.ring_spacing);
+      auto replace = [&](std::size_t s, const std::vector<Vec3>& claims) {
+        auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, claims, spacing,
+                                  entry.slots[s], ring);
+        if (!moved)
+          moved = replace_slot(open_, entry.event.position, entry.event.uavs, config_.separation, claims, spacing,
+                               entry.slots[s], ring);
+        return moved;
+      };
+      bool placed = true, never = false;
       for (std::size_t s = 0; s < entry.slots.size() && placed; ++s) {
         if (entry.holder[s] >= 0) continue;
         bool taken = false;
@@ -199,18 +211,25 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
         if (!taken) continue;
         std::vector<Vec3> others = claimed;
         if (auto it = std::find(others.begin(), others.end(), entry.slots[s]); it != others.end()) others.erase(it);
-        auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, others, spacing,
-                                  entry.slots[s]);
-        if (!moved)
-          moved = replace_slot(open_, entry.event.position, entry.event.uavs, config_.separation, others, spacing,
-                               entry.slots[s]);
+        const auto moved = replace(s, others);
         if (!moved) {
           placed = false;
+          std::vector<Vec3> lasting;
+          for (std::size_t v = 0; v < n; ++v)
+            if (!fleet.active[v]) lasting.push_back(fleet.positions[v]);
+          for (std::size_t o = 0; o < entry.slots.size(); ++o)
+            if (o != s) lasting.push_back(entry.slots[o]);
+          never = !replace(s, lasting);
           break;
         }
         std::replace(claimed.begin(), claimed.end(), entry.slots[s], *moved);
         entry.slots[s] = *moved;
         entry.field.clear();
+      }
+      if (never) {
+        out.rejected.emplace_back(entry.event.id, "no room for its open slot beside the UAVs out of service");
+        queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(k));
+        continue;
       }
       if (!placed) {
         ++k;

@@ -46,10 +46,11 @@ bool ring_fits(const FreeSpace& space, const std::vector<Vec3>& slots, double se
 }
 
 // Step 2's candidates: a polar lattice within one separation of the ring, clear and `spacing` from the claims.
+// `ring`: the spacing of the ring the lattice is about (0: separation).
 std::vector<Vec3> lattice(const FreeSpace& space, const Vec3& centre, int uavs, double separation, double spacing,
-                          const std::vector<Vec3>& claimed) {
+                          const std::vector<Vec3>& claimed, double ring = 0.0) {
   constexpr int kRadii = 17, kAngles = 144;
-  const double r = slot_radius(uavs, separation);
+  const double r = slot_radius(uavs, ring > 0.0 ? ring : separation);
   std::vector<Vec3> candidates;
   const double inner = std::max(0.0, r - separation), outer = r + separation;
   for (int i = 0; i < kRadii; ++i) {
@@ -80,7 +81,7 @@ bool ring_rests(const FreeSpace& space, const Vec3& centre, const std::vector<Ve
 }  // namespace
 
 std::optional<Vec3> replace_slot(const FreeSpace& space, const Vec3& centre, int uavs, double separation,
-                                 const std::vector<Vec3>& claimed, double spacing, const Vec3& near) {
+                                 const std::vector<Vec3>& claimed, double spacing, const Vec3& near, double ring) {
   spacing = std::max(spacing, separation);
   if (space.dims() == 1) {
     for (int k = 0; k <= 64; ++k)
@@ -93,7 +94,7 @@ std::optional<Vec3> replace_slot(const FreeSpace& space, const Vec3& centre, int
       }
     return std::nullopt;
   }
-  const auto candidates = lattice(space, centre, uavs, separation, spacing, claimed);
+  const auto candidates = lattice(space, centre, uavs, separation, spacing, claimed, ring);
   const Vec3* best = nullptr;
   for (const Vec3& c : candidates)
     if (!best || (c - near).squaredNorm() < (*best - near).squaredNorm()) best = &c;

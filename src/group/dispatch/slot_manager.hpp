@@ -29,9 +29,11 @@ std::vector<Vec3> place_slots(const FreeSpace& space, const Vec3& centre, int ua
 
 // One slot of a partly held event again (its place is now taken, by a UAV that failed there, say): the point
 // nearest `near` within one separation of the event's ring that is clear and `spacing` from every claim
-// (the event's other slots included). nullopt when there is none yet.
+// (the event's other slots included). nullopt when there is none yet. `ring`: the spacing the event's ring
+// was placed with (0: separation, cli.md's ring; a faulted scenario's rings are wider).
 std::optional<Vec3> replace_slot(const FreeSpace& space, const Vec3& centre, int uavs, double separation,
-                                 const std::vector<Vec3>& claimed, double spacing, const Vec3& near);
+                                 const std::vector<Vec3>& claimed, double spacing, const Vec3& near,
+                                 double ring = 0.0);
 // The same with no clearance: free = in the domain and in a free cell.
 std::vector<Vec3> place_slots(const Grid& grid, const Vec3& centre, int uavs, double separation,
                               const std::vector<Vec3>& claimed);
