@@ -118,7 +118,9 @@ std::vector<Violation> check_accounting(const Scenario& sc, const MissionOutput&
       v.push_back({"given-up", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
                                            e.uavs, e.position[0], e.position[1], e.reason)});
     else if (e.rejected && sc.is_free(e.position) && e.uavs <= never_failing &&
-             !(e.reason == "no room for its slots beside the UAVs out of service" && !sc.failures.empty()) &&
+             !((e.reason == "no room for its slots beside the UAVs out of service" ||
+                e.reason == "no room for its open slot beside the UAVs out of service") &&
+               !sc.failures.empty()) &&
              !(e.reason.rfind("no free room", 0) == 0 && near_a_wall(sc, e.position, e.uavs)))
       v.push_back({"rejected-without-cause", fmt::format("event {} (t = {}, m = {}, at [{:.3f}, {:.3f}]) rejected: '{}'", e.id, e.time,
                                                          e.uavs, e.position[0], e.position[1], e.reason)});
