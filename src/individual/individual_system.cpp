@@ -36,9 +36,7 @@ IndividualSystem::IndividualSystem(int vehicle, std::string id, const Individual
 
 void IndividualSystem::step(const Setpoint& setpoint) {
   if (!begin_step(setpoint)) return;
-  auto& quad = stack_.physics();
-  const int substeps = stack_.physics_substeps();
-  for (int k = 0; k < substeps; ++k) quad.step(stack_.rotor_command(), control::FlightStack::step_seconds / substeps);
+  stack_.step_physics();
   stack_.end_step();
 }
 

@@ -380,8 +380,7 @@ struct Mission::Impl {
       if (!uav.begin_step(setpoints[k])) continue;
       auto& stack = uav.flight_stack();
       if (stack.physics_substeps() != 1) {
-        for (int s = 0; s < stack.physics_substeps(); ++s)
-          stack.physics().step(stack.rotor_command(), control::FlightStack::step_seconds / stack.physics_substeps());
+        stack.step_physics();
         stack.end_step();
         continue;
       }

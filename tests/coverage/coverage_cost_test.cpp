@@ -49,6 +49,27 @@ struct Case {
   bool obstacles;
 };
 
+// The exact-tie tests' grids: unit cells on [0, cells[d]] in each used dimension (centres at k + 1/2).
+struct Shape {
+  int dims;
+  std::array<int, 3> cells;
+  int levels, n;
+};
+
+Grid unit_cells(const Shape& sh) {
+  std::array<double, 3> hi{0, 0, 0};
+  for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
+  return Grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+}
+
+// Moves every position to a random point of the half-integer lattice of unit_cells(sh), where distances
+// to cell centres are exact and many bisectors pass through centres.
+void on_half_integer_lattice(Rng& rng, const Shape& sh, std::vector<Vec3>& p) {
+  for (auto& v : p)
+    for (int d = 0; d < sh.dims; ++d)
+      v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+}
+
 }  // namespace
 
 TEST(CoverageKernel, MatchesBruteForceOnRandomInstances) {
@@ -191,16 +212,9 @@ TEST(CoverageKernel, RowSweepMatchesBruteForceWithExactTiesAcrossManyTiles) {
   // are exact, many bisectors pass exactly through cell centres (ties, decided by index), some UAVs
   // coincide or sit on a centre. Rows span several of the row sweep's tiles, in 1-D, 2-D and 3-D.
   Rng rng(44);
-  struct Shape {
-    int dims;
-    std::array<int, 3> cells;
-    int levels, n;
-  };
   for (const Shape& sh : {Shape{1, {1500, 1, 1}, 3, 9}, Shape{2, {300, 70, 1}, 3, 25}, Shape{2, {260, 40, 1}, 1, 7},
                           Shape{3, {140, 6, 5}, 2, 10}}) {
-    std::array<double, 3> hi{0, 0, 0};
-    for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
-    Grid grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+    Grid grid = unit_cells(sh);
     if (sh.dims == 2) {
       Box box;
       box.min = Vec3(100.2, 10.2, 0);
@@ -209,9 +223,7 @@ TEST(CoverageKernel, RowSweepMatchesBruteForceWithExactTiesAcrossManyTiles) {
     }
     const auto problem = random_problem(grid, rng, sh.levels, CostKind::squared, sh.n);
     std::vector<Vec3> p(static_cast<std::size_t>(sh.n), Vec3::Zero());
-    for (auto& v : p)
-      for (int d = 0; d < sh.dims; ++d)
-        v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+    on_half_integer_lattice(rng, sh, p);
     p[1] = p[0];  // a coincident pair
     const std::string what = "dims " + std::to_string(sh.dims) + " M " + std::to_string(sh.levels);
     const CoverageKernel kernel(problem);
@@ -225,24 +237,14 @@ TEST(CoverageKernel, RowSweepMatchesBruteForceWithExactTiesAcrossManyTiles) {
 // many cells are exactly tied (decided by index), in 1-D, 2-D and 3-D.
 TEST(CoverageKernel, TravelTimeAtOneSpeedMatchesBruteForceWithExactTies) {
   Rng rng(45);
-  struct Shape {
-    int dims;
-    std::array<int, 3> cells;
-    int levels, n;
-  };
   for (const Shape& sh : {Shape{1, {400, 1, 1}, 3, 9}, Shape{2, {90, 70, 1}, 3, 25}, Shape{2, {60, 40, 1}, 2, 7},
                           Shape{3, {30, 12, 10}, 2, 10}}) {
     for (const bool lattice : {false, true}) {
-      std::array<double, 3> hi{0, 0, 0};
-      for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
-      Grid grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+      const Grid grid = unit_cells(sh);
       CoverageProblem problem = random_problem(grid, rng, sh.levels, CostKind::travel_time, sh.n);
       problem.speeds.assign(static_cast<std::size_t>(sh.n), 1.7);
       std::vector<Vec3> p = random_positions(grid, rng, sh.n);
-      if (lattice)
-        for (auto& v : p)
-          for (int d = 0; d < sh.dims; ++d)
-            v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+      if (lattice) on_half_integer_lattice(rng, sh, p);
       p[1] = p[0];  // a coincident pair
       const std::string what = "dims " + std::to_string(sh.dims) + " M " + std::to_string(sh.levels) + (lattice ? " lattice" : " random");
       const CoverageKernel kernel(problem);
@@ -259,26 +261,16 @@ TEST(CoverageKernel, TravelTimeAtOneSpeedMatchesBruteForceWithExactTies) {
 // rows across several tiles; then random speeds on random positions against the tree alone.
 TEST(CoverageKernel, TravelTimeWithUnequalSpeedsMatchesBruteForceAndTheTree) {
   Rng rng(46);
-  struct Shape {
-    int dims;
-    std::array<int, 3> cells;
-    int levels, n;
-  };
   int cases = 0;
   for (const Shape& sh : {Shape{1, {700, 1, 1}, 3, 9}, Shape{2, {150, 60, 1}, 3, 25}, Shape{2, {70, 40, 1}, 2, 7},
                           Shape{3, {80, 8, 6}, 2, 10}}) {
     for (const bool lattice : {true, false}) {
-      std::array<double, 3> hi{0, 0, 0};
-      for (int d = 0; d < sh.dims; ++d) hi[static_cast<std::size_t>(d)] = sh.cells[static_cast<std::size_t>(d)];
-      Grid grid(sh.dims, {0, 0, 0}, hi, sh.cells);
+      const Grid grid = unit_cells(sh);
       CoverageProblem problem = random_problem(grid, rng, sh.levels, CostKind::travel_time, sh.n);
       std::vector<Vec3> p = random_positions(grid, rng, sh.n);
       problem.speeds.clear();
       for (int i = 0; i < sh.n; ++i) problem.speeds.push_back(lattice ? (rng.below(2) ? 2.0 : 1.0) : rng.uniform(0.3, 3.0));
-      if (lattice)
-        for (auto& v : p)
-          for (int d = 0; d < sh.dims; ++d)
-            v[d] = 0.5 * static_cast<double>(rng.below(2 * static_cast<std::uint64_t>(sh.cells[static_cast<std::size_t>(d)]) + 1));
+      if (lattice) on_half_integer_lattice(rng, sh, p);
       p[1] = p[0];  // a coincident pair, at different speeds or the same
       const std::string what = "dims " + std::to_string(sh.dims) + " M " + std::to_string(sh.levels) + (lattice ? " lattice" : " random");
       const CoverageKernel sweep(problem), tree(problem, 1, KernelMethod::tree);

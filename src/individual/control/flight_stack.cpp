@@ -156,10 +156,14 @@ bool FlightStack::begin_step(const Setpoint& setpoint) {
 
 bool FlightStack::begin_step_without_setpoint() { return begin(last_setpoint_, false); }
 
-void FlightStack::advance(const Setpoint& given, bool received) {
-  if (!begin(given, received)) return;
+void FlightStack::step_physics() {
   const double h = step_seconds / physics_substeps_;
   for (int k = 0; k < physics_substeps_; ++k) quad_.step(mix_.rotor_speed, h);
+}
+
+void FlightStack::advance(const Setpoint& given, bool received) {
+  if (!begin(given, received)) return;
+  step_physics();
   end_step();
 }
 

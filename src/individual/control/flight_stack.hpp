@@ -69,10 +69,12 @@ class FlightStack {
   // The same step in three parts, so that a fleet's physics can be stepped together
   // (vehicle/quadcopter_batch.hpp): begin_step does all that step() does before the physics and says
   // whether the physics runs now (not for a landed vehicle, whose step is then complete); if so the
-  // caller steps physics() physics_substeps() times by step_seconds / physics_substeps() with
-  // rotor_command(), then calls end_step(). begin_step + the physics + end_step is exactly step().
+  // physics runs, by step_physics() or, where physics_substeps() is 1, as one RK4 step of physics()
+  // by step_seconds with rotor_command(); then end_step(). begin_step + the physics + end_step is
+  // exactly step().
   bool begin_step(const Setpoint& setpoint);
   bool begin_step_without_setpoint();
+  void step_physics();
   void end_step();
   vehicle::Quadcopter& physics() { return quad_; }
   const vehicle::RotorVector& rotor_command() const { return mix_.rotor_speed; }
