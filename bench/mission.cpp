@@ -29,44 +29,48 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-ef::Scenario fleet100() {
-  std::string text = R"(version: 1
-name: fleet100
+// The benchmarks' fleets: a square of `side` m in `cells` a side, one uniform level and two Gaussian hot
+// spots (for events needing 2 and 3 UAVs), Poisson events for an hour, starts on a square lattice.
+struct FleetSpec {
+  const char* name;
+  int uavs;
+  double side;
+  int cells;
+  double rates[3];            // per level, events per second
+  double hot2[2], hot3[2];    // the hot spots' means
+  double sigma;               // their spread
+  int per_row;                // starts: per_row a row, from (first, first), pitch apart
+  double first, pitch;
+};
+
+ef::Scenario fleet(const FleetSpec& f) {
+  std::string text = fmt::format(R"(version: 1
+name: {}
 seed: 7
-domain: {bounds: [[0, 50], [0, 50]], cells: [200, 200]}
+domain: {{bounds: [[0, {}], [0, {}]], cells: [{}, {}]}}
 demand:
-  - {uavs: 1, rate: 0.06, density: uniform}
-  - {uavs: 2, rate: 0.03, density: {gaussians: [{mean: [15, 35], sigma: [8, 8], weight: 1.0}]}}
-  - {uavs: 3, rate: 0.01, density: {gaussians: [{mean: [35, 15], sigma: [8, 8], weight: 1.0}]}}
+  - {{uavs: 1, rate: {}, density: uniform}}
+  - {{uavs: 2, rate: {}, density: {{gaussians: [{{mean: [{}, {}], sigma: [{}, {}], weight: 1.0}}]}}}}
+  - {{uavs: 3, rate: {}, density: {{gaussians: [{{mean: [{}, {}], sigma: [{}, {}], weight: 1.0}}]}}}}
 service_time: 20
-events: {poisson: {until: 3600}}
+events: {{poisson: {{until: 3600}}}}
 fleet:
   vehicles:
-)";
-  for (int i = 0; i < 100; ++i)
-    text += fmt::format("    - {{id: uav{}, start: [{:.2f}, {:.2f}]}}\n", i + 1, 1 + (i % 10) * 4.8, 1 + (i / 10) * 4.8);
-  return ef::parse_scenario(text, "fleet100.yaml", ".");
+)",
+                                 f.name, f.side, f.side, f.cells, f.cells, f.rates[0], f.rates[1], f.hot2[0], f.hot2[1],
+                                 f.sigma, f.sigma, f.rates[2], f.hot3[0], f.hot3[1], f.sigma, f.sigma);
+  for (int i = 0; i < f.uavs; ++i)
+    text += fmt::format("    - {{id: uav{}, start: [{:.2f}, {:.2f}]}}\n", i + 1, f.first + (i % f.per_row) * f.pitch,
+                        f.first + (i / f.per_row) * f.pitch);
+  return ef::parse_scenario(text, std::string(f.name) + ".yaml", ".");
 }
+
+ef::Scenario fleet100() { return fleet({"fleet100", 100, 50, 200, {0.06, 0.03, 0.01}, {15, 35}, {35, 15}, 8, 10, 1, 4.8}); }
 
 // 1000 UAVs, 1000 x 1000 cells of 0.25 m (250 m a side), the same three levels with ten times the
 // rates, starts on a 7.7 m lattice.
 ef::Scenario fleet1000() {
-  std::string text = R"(version: 1
-name: fleet1000
-seed: 7
-domain: {bounds: [[0, 250], [0, 250]], cells: [1000, 1000]}
-demand:
-  - {uavs: 1, rate: 0.6, density: uniform}
-  - {uavs: 2, rate: 0.3, density: {gaussians: [{mean: [75, 175], sigma: [40, 40], weight: 1.0}]}}
-  - {uavs: 3, rate: 0.1, density: {gaussians: [{mean: [175, 75], sigma: [40, 40], weight: 1.0}]}}
-service_time: 20
-events: {poisson: {until: 3600}}
-fleet:
-  vehicles:
-)";
-  for (int i = 0; i < 1000; ++i)
-    text += fmt::format("    - {{id: uav{}, start: [{:.2f}, {:.2f}]}}\n", i + 1, 4 + (i % 32) * 7.7, 4 + (i / 32) * 7.7);
-  return ef::parse_scenario(text, "fleet1000.yaml", ".");
+  return fleet({"fleet1000", 1000, 250, 1000, {0.6, 0.3, 0.1}, {75, 175}, {175, 75}, 40, 32, 4, 7.7});
 }
 
 // One mission over the benchmark's span, with the mission's own clock per block.
