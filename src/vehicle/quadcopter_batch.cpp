@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "core/cpu_features.hpp"
+
 namespace ef::vehicle {
 
 namespace {
@@ -118,14 +120,6 @@ namespace {
 
 void run_sse2(QuadcopterLanes& lanes, double dt) { lanes.step(dt); }
 __attribute__((target("avx2"))) void run_avx2(QuadcopterLanes& lanes, double dt) { lanes.step(dt); }
-
-bool has_avx2() {
-  static const bool yes = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return yes;
-}
 
 bool lanes_model(const Quadcopter& q) {
   return q.params().motor_time_constant > 0.0 && (q.rotor_efficiency().array() == 1.0).all();

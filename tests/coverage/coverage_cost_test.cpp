@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "group/coverage/coverage_cost.hpp"
+#include "core/cpu_features.hpp"
 #include "group/coverage/detail/travel_run_sums.hpp"
 #include "test_support.hpp"
 
@@ -324,7 +325,7 @@ TEST(CoverageKernel, TravelRunSumsAreTheSameBitsInAvx2AndSse2) {
       EXPECT_NEAR(a[m].r, sr, 1e-13 * (1 + sr)) << rep;
       EXPECT_NEAR(a[m].rx, srx, 1e-13 * (1 + std::fabs(sr))) << rep;
     }
-    if (!detail::has_avx2()) continue;
+    if (!has_avx2()) continue;
     detail::run_sums_avx2(wp.data(), cx.data(), n, px.data(), e.data(), levels, 0.025, b.data());
     for (std::size_t m = 0; m < levels; ++m) {
       EXPECT_EQ(a[m].w, b[m].w) << rep << " level " << m;

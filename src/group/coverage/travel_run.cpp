@@ -8,6 +8,7 @@
 
 #include <immintrin.h>
 
+#include "core/cpu_features.hpp"
 #include "group/coverage/detail/kernel_impl.hpp"
 #include "group/coverage/detail/travel_run_sums.hpp"
 
@@ -99,21 +100,13 @@ __attribute__((target("avx2"))) void run_sums_avx2(const double* const* w, const
   }
 }
 
-bool has_avx2() {
-  static const bool yes = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return yes;
-}
-
 }  // namespace detail
 
 namespace {
 
 using RunSumsFn = void (*)(const double* const*, const double*, std::size_t, const double*, const double*,
                            std::size_t, double, detail::RunSums*);
-const RunSumsFn run_sums = detail::has_avx2() ? detail::run_sums_avx2 : detail::run_sums_sse2;
+const RunSumsFn run_sums = has_avx2() ? detail::run_sums_avx2 : detail::run_sums_sse2;
 
 }  // namespace
 

@@ -17,9 +17,8 @@ struct RunSums {
 
 void run_sums_sse2(const double* const* w, const double* cx, std::size_t n, const double* px, const double* e,
                    std::size_t levels, double floor, RunSums* out);
-// Only where has_avx2().
+// Only where ef::has_avx2() (core/cpu_features.hpp).
 void run_sums_avx2(const double* const* w, const double* cx, std::size_t n, const double* px, const double* e,
                    std::size_t levels, double floor, RunSums* out);
-bool has_avx2();
 
 }  // namespace ef::coverage::detail
