@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct Goal {
   Vec3 position = Vec3::Zero();
   enum class Kind : std::uint8_t { coverage, event, land } kind = Kind::coverage;
   int event = -1;  // the event served, for Kind::event
+  // Kind::event: where the UAV holds, within vehicle.arrival_radius of `position` (its slot, which its
+  // arrival is judged by; dispatch/hover_point.hpp). None: it holds at `position`.
+  std::optional<Vec3> hover;
 };
 
 // An event: somewhere in the domain, needing `uavs` UAVs (the paper's m).

@@ -17,6 +17,7 @@
 #include "group/coverage/optimiser.hpp"
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/event_handling.hpp"
+#include "group/dispatch/hover_point.hpp"
 #include "group/dispatch/progress_monitor.hpp"
 #include "group/dispatch/slots.hpp"
 #include "individual/planning/travel_field.hpp"
@@ -83,6 +84,7 @@ struct GroupSystem::Impl {
   // Liveness: assigned UAVs that make no progress towards their slot (progress_monitor.hpp).
   dispatch::ProgressMonitor progress;
   std::vector<std::uint8_t> stalled;  // per vehicle: stalled since its goal was sent
+  std::vector<int> arrived_now;       // vehicles whose arrival this tick reported
   StallCounts stalls;
 
   coverage::CoverageProblem full_problem;    // every level, the scenario's cost
@@ -299,7 +301,7 @@ struct GroupSystem::Impl {
       u.has_cover_target = true;
       const bool goal_differs = !cov[v].sent || cov[v].sent->kind != Goal::Kind::coverage;
       if (moved || goal_differs)
-        send_goal(Goal{static_cast<int>(v), to_flight(sc, targets[c]), Goal::Kind::coverage, -1});
+        send_goal(Goal{static_cast<int>(v), to_flight(sc, targets[c]), Goal::Kind::coverage, -1, std::nullopt});
     }
     // After reassignment the warm start follows the vehicle that now owns each position.
     if (descent_active || !descent_vehicles.empty()) {
@@ -309,6 +311,63 @@ struct GroupSystem::Impl {
         descent_positions[r] = cov[static_cast<std::size_t>(free[r])].raw_target;
     }
     ++regions_version;
+  }
+
+  // The goal of a UAV sent to `slot` of `event`: the slot, and where it holds there (hover_point.hpp).
+  Goal event_goal(int vehicle, const Event& event, const Vec3& slot, const std::vector<Vec3>& claims) const {
+    Goal g{vehicle, to_flight(sc, slot), Goal::Kind::event, event.id, std::nullopt};
+    if (options.hover_offset > 0.0 && event.uavs > 1) {
+      const auto slots = handling.slots(event.id);
+      const double reach = (slots.empty() ? 0.0 : (slots[0] - event.position).head<2>().norm()) +
+                           2.0 * sc.vehicle.separation + options.hover_offset;
+      if (!dispatch::holds_outside(event.position, slots, claims, reach) || crowded_by_uavs(event, reach)) return g;
+      const double keep = std::max(sc.vehicle.separation, handling.config().slot_spacing) + options.hover_offset;
+      const double wall_room = space.clearance() + sc.vehicle.separation;
+      const Vec3 h = dispatch::hover_point(space, event.position, slot, claims, options.hover_offset, keep, wall_room);
+      if (h != slot) g.hover = to_flight(sc, h);
+    }
+    return g;
+  }
+
+  // True when a UAV not on `event` is within `reach` of it (a dense fleet: its UAVs hold on their slots).
+  bool crowded_by_uavs(const Event& event, double reach) const {
+    for (std::size_t u = 0; u < rec.size(); ++u)
+      if (rec[u].event != event.id && (domain_position(static_cast<int>(u)) - event.position).head<2>().norm() < reach)
+        return true;
+    return false;
+  }
+
+  // The UAVs that arrived at the slot of an event still short of its m and were sent to hold on it (an
+  // event not on its own then, or a slot placed again): each holds outside it from now on where the rule
+  // lets it, leaving the UAVs still to come the room their avoidance asks for (hover_point.hpp).
+  void hold_outside(const std::vector<Vec3>& claims) {
+    for (const int v : arrived_now) {
+      const auto vi = static_cast<std::size_t>(v);
+      const auto& sent = cov[vi].sent;
+      if (!sent || sent->kind != Goal::Kind::event || rec[vi].status != VehicleStatus::serving) continue;
+      const EventRecord& e = events[static_cast<std::size_t>(sent->event)];
+      if (e.served || e.done) continue;
+      const Goal g = event_goal(v, e.event, to_domain(sc, sent->position), claims);
+      if (g.hover == sent->hover) continue;
+      cov[vi].sent = g;
+      out.goals.push_back(g);  // the same slot, already reached
+    }
+  }
+
+  // New claims may lie where UAVs already on events hold outside their slots: each of those whose holding
+  // point the rule now moves (nearer its slot) gets its goal again, the same slot.
+  void refresh_hovers(const std::vector<Vec3>& claims) {
+    if (!(options.hover_offset > 0.0)) return;
+    for (std::size_t v = 0; v < rec.size(); ++v) {
+      const auto& sent = cov[v].sent;
+      if (!sent || !sent->hover || sent->kind != Goal::Kind::event) continue;
+      if (rec[v].status != VehicleStatus::assigned && rec[v].status != VehicleStatus::serving) continue;
+      const Event& event = events[static_cast<std::size_t>(sent->event)].event;
+      const Goal g = event_goal(static_cast<int>(v), event, to_domain(sc, sent->position), claims);
+      if (g.hover == sent->hover) continue;
+      cov[v].sent = g;
+      out.goals.push_back(g);  // the same slot: its progress watch goes on
+    }
   }
 
   void send_goal(const Goal& goal) {
@@ -375,6 +434,7 @@ struct GroupSystem::Impl {
     }
     EventRecord& e = events[static_cast<std::size_t>(r.event)];
     e.arrived.push_back(a.vehicle);
+    arrived_now.push_back(a.vehicle);
     if (!e.served && static_cast<int>(e.arrived.size()) >= e.event.uavs) {
       e.served = true;
       e.served_at = a.time;
@@ -411,6 +471,9 @@ struct GroupSystem::Impl {
       for (int v : e.holders) release(static_cast<std::size_t>(v));
       e.holders.clear();
     }
+    const std::vector<Vec3> claims = options.hover_offset > 0.0 && !outcome.assignments.empty()
+                                         ? handling.claimed_slots(fleet)
+                                         : std::vector<Vec3>{};
     for (const Assignment& a : outcome.assignments) {
       EventRecord& e = events[static_cast<std::size_t>(a.event)];
       for (std::size_t k = 0; k < a.vehicles.size(); ++k) {
@@ -419,11 +482,16 @@ struct GroupSystem::Impl {
         rec[v].event = a.event;
         e.holders.push_back(a.vehicles[k]);
         e.ever.push_back(a.vehicles[k]);
-        send_goal(Goal{a.vehicles[k], to_flight(sc, a.slots[k]), Goal::Kind::event, a.event});
+      }
+      for (std::size_t k = 0; k < a.vehicles.size(); ++k) {
+        send_goal(event_goal(a.vehicles[k], e.event, a.slots[k], claims));
       }
       out.assignments.push_back(a);
       free_changed = true;
     }
+    if (options.hover_offset > 0.0 && !arrived_now.empty()) hold_outside(handling.claimed_slots(fleet));
+    if (!outcome.assignments.empty()) refresh_hovers(claims);
+    arrived_now.clear();
     // Progress: an assigned UAV that has come no closer to its slot for a while is stalled; the free UAVs
     // are then re-placed clear of its way (apply_targets).
     for (std::size_t i = 0; i < rec.size(); ++i) {
@@ -432,6 +500,14 @@ struct GroupSystem::Impl {
       if (!stalled[i]) ++stalls.detected;
       stalled[i] = 1;
       free_changed = true;
+      if (cov[i].sent->hover) {
+        // The first rung for a UAV that holds outside its slot: it is sent the slot itself (the same goal,
+        // within the arrival radius of where it is held back from).
+        Goal g = *cov[i].sent;
+        g.hover.reset();
+        cov[i].sent = g;
+        out.goals.push_back(g);
+      }
       EventRecord& e = events[static_cast<std::size_t>(rec[i].event)];
       ++e.stall_reports;
       if (e.served || e.done) continue;
@@ -445,7 +521,7 @@ struct GroupSystem::Impl {
             auto& r = rec[static_cast<std::size_t>(v)];
             if (r.status == VehicleStatus::serving) r.status = VehicleStatus::assigned;
             std::erase(e.arrived, v);
-            send_goal(Goal{v, to_flight(sc, slot), Goal::Kind::event, e.event.id});
+            send_goal(Goal{v, to_flight(sc, slot), Goal::Kind::event, e.event.id, std::nullopt});
           }
           if (!moved.empty()) ++stalls.respaced;
         }

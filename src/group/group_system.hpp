@@ -46,6 +46,9 @@ struct GroupOptions {
   double slot_spacing = 0.0;
   // The spacing of an event's ring (DispatchConfig::ring_spacing; 0: vehicle.separation).
   double ring_spacing = 0.0;
+  // How far outside its slot, within vehicle.arrival_radius, a UAV on an event holds (dispatch/hover_point.hpp;
+  // 0: on the slot). The mission passes 0.7 of the arrival radius.
+  double hover_offset = 0.0;
 };
 
 // One event as the Group System keeps it.

@@ -39,6 +39,9 @@ constexpr int kSamplePeriod = 20;   // metrics and trajectory at 50 Hz (cli.md: 
 // Without a duration the mission ends when every event is served or rejected (cli.md), once the free UAVs
 // have settled at their coverage targets, or this long after the last event was done if they cannot.
 constexpr double kSettleCap = 60.0;  // s
+// Where a UAV on an event of m >= 2 holds: this share of arrival_radius outside its slot, away from the
+// event (dispatch/hover_point.hpp; docs/mission.md, "Holding outside the ring"). 0.5 and 0.8 measured too.
+constexpr double kHoverShare = 0.7;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -59,6 +62,7 @@ group::GroupOptions group_options(const Scenario& sc, const MissionOptions& opti
   g.slot_spacing = avoid.safety_distance();
   // With faults the filter keeps the vehicles farther apart than the normative ring allows them to sit.
   if (fault_margin(sc) > 0.0) g.ring_spacing = avoid.safety_distance();
+  g.hover_offset = kHoverShare * sc.vehicle.arrival_radius;
   return g;
 }
 
@@ -167,8 +171,11 @@ struct Mission::Impl {
     for (const Goal& goal : output.goals) {
       auto& uav = uavs[static_cast<std::size_t>(goal.vehicle)];
       const Vec3 from = uav.state().position;
+      // Only where it holds changed (a UAV at its slot told to hold outside it): the same flight.
+      const bool same_slot = uav.has_goal() && goal.kind == Goal::Kind::event && uav.goal().kind == goal.kind &&
+                             uav.goal().event == goal.event && uav.goal().position == goal.position;
       const bool planned = uav.set_goal(goal, planner);
-      if (!flight_log) continue;
+      if (!flight_log || same_slot) continue;
       if (goal.kind == Goal::Kind::event && planned) {
         std::vector<Vec3> path{from};
         for (const Vec3& p : uav.remaining_path()) path.push_back(p);

@@ -209,3 +209,94 @@ TEST(GroupSystem, AStalledUavIsReportedAndTheFreeUavsClearItsWay) {
   group.report(Arrival{0, id, t, to_flight(sc, site)});
   EXPECT_EQ(group.stalls().resolved, 1);
 }
+
+TEST(GroupSystem, UavsOnARingHoldOutsideTheirSlotsAndBackOffForANewClaim) {
+  const Scenario sc = scenario();
+  GroupOptions options;
+  options.slot_spacing = 0.53;
+  options.hover_offset = 0.07;
+  GroupSystem group(sc, options);
+  const std::vector<Vec3> at = {{2, 2, 1}, {8, 2, 1}, {2, 8, 1}, {8, 8, 1}};
+  (void)group.start(states_at(at));
+  const Vec3 site(5, 5, 0);
+  const int id = group.add_event(Event{-1, 10.0, site, 2});
+  const auto out = group.tick(GroupInput{10.0, states_at(at), {}});
+  ASSERT_EQ(out.assignments.size(), 1u);
+  const Assignment& a = out.assignments[0];
+  std::vector<Vec3> hover(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto g = std::find_if(out.goals.begin(), out.goals.end(), [&](const Goal& x) { return x.vehicle == a.vehicles[k]; });
+    ASSERT_NE(g, out.goals.end());
+    EXPECT_EQ(g->kind, Goal::Kind::event);
+    EXPECT_NEAR((g->position - to_flight(sc, a.slots[k])).norm(), 0.0, 1e-12) << "the goal is the slot itself";
+    ASSERT_TRUE(g->hover.has_value());
+    hover[k] = to_domain(sc, *g->hover);
+    // Outwards, 0.07 m, within the arrival radius: |hover - site| = r + 0.07 along the slot's own direction.
+    EXPECT_NEAR((hover[k] - a.slots[k]).norm(), 0.07, 1e-9);
+    EXPECT_NEAR((hover[k] - site).norm(), sc.vehicle.separation / 2.0 + 0.07, 1e-9);
+    EXPECT_LT((hover[k] - a.slots[k]).norm(), sc.vehicle.arrival_radius);
+  }
+  EXPECT_NEAR((hover[0] - hover[1]).norm(), sc.vehicle.separation + 0.14, 1e-9);
+  // A lone event 0.6 m straight out from the first slot: its claim keeps the slots' spacing from that slot,
+  // but the UAV holding outside it would be 0.53 m from it, under `keep` (0.6), and the event is no longer on
+  // its own (the claim within 2 separations + 0.07 of its ring): both UAVs are sent their slots again, now to
+  // hold on them.
+  const Vec3 out_dir = (a.slots[0] - site).normalized();
+  const Vec3 lone = a.slots[0] + 0.6 * out_dir;
+  (void)group.add_event(Event{-1, 11.0, lone, 1});
+  const auto next = group.tick(GroupInput{11.0, states_at(at), {}});
+  ASSERT_EQ(next.assignments.size(), 1u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    int resent = 0;
+    for (const Goal& g : next.goals) {
+      if (g.vehicle != a.vehicles[k]) continue;
+      ++resent;
+      EXPECT_EQ(g.kind, Goal::Kind::event);
+      EXPECT_EQ(g.event, id);
+      EXPECT_NEAR((g.position - to_flight(sc, a.slots[k])).norm(), 0.0, 1e-12);
+      EXPECT_FALSE(g.hover.has_value()) << "holds on its slot now";
+    }
+    EXPECT_EQ(resent, 1) << "vehicle " << a.vehicles[k];
+  }
+}
+
+TEST(GroupSystem, AUavHoldsOutsideOnlyWhereTheRuleLetsIt) {
+  // The same rule as hover_point_test.cpp, seen through the Group System: a ring by the domain's side holds
+  // outside only where a separation more than the wall clearance is left; an event with another claim near
+  // it holds on its slots from the start.
+  const Scenario sc = scenario();
+  GroupOptions options;
+  options.slot_spacing = 0.53;
+  options.hover_offset = 0.07;
+  GroupSystem group(sc, options);
+  const std::vector<Vec3> at = {{2, 2, 1}, {8, 2, 1}, {2, 8, 1}, {8, 8, 1}};
+  (void)group.start(states_at(at));
+  (void)group.add_event(Event{-1, 10.0, Vec3(5, 0.3, 0), 2});  // its ring crosses y = 0.3, 0.05..0.55 off the side
+  const auto out = group.tick(GroupInput{10.0, states_at(at), {}});
+  ASSERT_EQ(out.assignments.size(), 1u);
+  int by_side = 0;
+  for (const Goal& g : out.goals) {
+    if (g.kind != Goal::Kind::event) continue;
+    ++by_side;
+    const Vec3 slot = to_domain(sc, g.position);
+    if (g.hover) {
+      EXPECT_GE(to_domain(sc, *g.hover).y(), 0.5) << "held outside within a separation of the side";
+    } else {
+      EXPECT_LT(slot.y() + 0.07, 0.5) << "room to hold outside, and it does not";
+    }
+  }
+  EXPECT_EQ(by_side, 2);
+  GroupSystem crowded(sc, options);
+  (void)crowded.start(states_at(at));
+  (void)crowded.add_event(Event{-1, 11.0, Vec3(5, 5, 0), 1});
+  (void)crowded.add_event(Event{-1, 11.0, Vec3(5.9, 5, 0), 2});
+  const auto next = crowded.tick(GroupInput{11.0, states_at(at), {}});
+  ASSERT_EQ(next.assignments.size(), 2u);
+  int event_goals = 0;
+  for (const Goal& g : next.goals) {
+    if (g.kind != Goal::Kind::event || g.event != 1) continue;
+    ++event_goals;
+    EXPECT_FALSE(g.hover.has_value()) << "a lone event's claim 0.9 m away: the pair holds on its slots";
+  }
+  EXPECT_EQ(event_goals, 2);
+}

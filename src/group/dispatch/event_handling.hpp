@@ -95,6 +95,8 @@ class EventHandling {
   // The slots of a queued or dispatched event (empty if unknown).
   std::vector<Vec3> slots(int event) const;
   const DispatchConfig& config() const { return config_; }
+  // The slots of events being served or flown to, and the positions of UAVs out of service.
+  std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
 
  private:
   struct Entry {
@@ -104,8 +106,6 @@ class EventHandling {
     std::vector<std::vector<double>> field; // per slot: grid path lengths (cached while queued)
   };
   void insert(Entry entry);
-  // The slots of events being served or flown to, and the positions of UAVs out of service.
-  std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
   // Slots where the walls' clearance holds (space_), or, where that leaves no room even with nothing
   // claimed (a narrow passage), anywhere in the free part of the domain (open_): the UAVs then stop at
   // the clearance, within arrival_radius of such a slot.
