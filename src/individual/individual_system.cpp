@@ -61,7 +61,7 @@ bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner
   has_goal_ = true;
   if (!airborne() || stack_.mode() == control::FlightMode::landing) return false;
   const Vec3 here = state().position;
-  auto path = planner.plan(here, goal.position);
+  auto path = planner.plan(here, goal.hover.value_or(goal.position));
   if (path.empty()) {
     ++planning_failures_;
     follower_.reset();
