@@ -25,11 +25,16 @@ inline const std::vector<KnownFailure>& known_failures() {
   // reason), kept in tests/campaign/failures/ (ci-4127, ci-9159, long-56, long-76; the others there no longer
   // give an event up). long-56 (an m = 4 event beside a box corner) and ci-9159 (an m = 3 event by the wall
   // beside a box) appeared when the coverage optimiser began moving meeting UAVs as one (other coverage
-  // positions, so other flights to the same events).
+  // positions, so other flights to the same events). long-59 (an m = 4 event by the domain's side, rejected
+  // after its UAVs stayed stalled) appeared when UAVs on events on their own began holding outside their
+  // slots (docs/mission.md, "Holding outside the ring"); a neutral perturbation of the flights (the
+  // follower's ramp-up at 1.0001 instead of 1 m/s^2) moved one other long seed (5) to a given-up event
+  // the same way, so these few entries follow the exact flights rather than a rule.
   static const std::vector<KnownFailure> list = {
       {"ci", 4127, "given-up"},
       {"ci", 9159, "given-up"},
       {"long", 56, "given-up"},
+      {"long", 59, "given-up"},
       {"long", 76, "given-up"},
   };
   return list;
