@@ -1,8 +1,8 @@
-// Where a UAV holds once at its slot (docs/mission.md, "Holding within the arrival radius"). cli.md fixes
+// Where a UAV holds once at its slot (docs/mission.md, "Holding outside the ring"). cli.md fixes
 // the slots: the smallest ring that keeps an event's m UAVs `separation` apart, and a UAV has arrived within
 // `arrival_radius` of its slot. Parked exactly on such a ring, two neighbours are `separation` apart, inside
 // the avoidance's safety distance (separation + margin), so the barrier lets the last UAV close on its slot
-// only exponentially slowly (docs/mission.md, "Why 1.4 x is out of reach"). Holding a little outside the
+// only exponentially slowly (docs/mission.md, "Why 1.4 x was out of reach"). Holding a little outside the
 // ring, still within the arrival radius, leaves the last UAV the room the barrier asks for.
 #pragma once
 
