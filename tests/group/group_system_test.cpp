@@ -210,13 +210,27 @@ TEST(GroupSystem, AStalledUavIsReportedAndTheFreeUavsClearItsWay) {
   EXPECT_EQ(group.stalls().resolved, 1);
 }
 
-TEST(GroupSystem, UavsOnARingHoldOutsideTheirSlotsAndBackOffForANewClaim) {
-  const Scenario sc = scenario();
+namespace {
+
+// The mission's settings for holding outside the slots: the avoidance's safety distance between claims, and
+// 0.7 of the 0.1 m arrival radius outside the ring.
+GroupOptions holding_options() {
   GroupOptions options;
   options.slot_spacing = 0.53;
   options.hover_offset = 0.07;
+  return options;
+}
+
+// The four vehicles held at the corners of a 6 m square (flight coordinates).
+std::vector<Vec3> corners() { return {{2, 2, 1}, {8, 2, 1}, {2, 8, 1}, {8, 8, 1}}; }
+
+}  // namespace
+
+TEST(GroupSystem, UavsOnARingHoldOutsideTheirSlotsAndBackOffForANewClaim) {
+  const Scenario sc = scenario();
+  const GroupOptions options = holding_options();
   GroupSystem group(sc, options);
-  const std::vector<Vec3> at = {{2, 2, 1}, {8, 2, 1}, {2, 8, 1}, {8, 8, 1}};
+  const std::vector<Vec3> at = corners();
   (void)group.start(states_at(at));
   const Vec3 site(5, 5, 0);
   const int id = group.add_event(Event{-1, 10.0, site, 2});
@@ -265,11 +279,9 @@ TEST(GroupSystem, AUavHoldsOutsideOnlyWhereTheRuleLetsIt) {
   // outside only where a separation more than the wall clearance is left; an event with another claim near
   // it holds on its slots from the start.
   const Scenario sc = scenario();
-  GroupOptions options;
-  options.slot_spacing = 0.53;
-  options.hover_offset = 0.07;
+  const GroupOptions options = holding_options();
   GroupSystem group(sc, options);
-  const std::vector<Vec3> at = {{2, 2, 1}, {8, 2, 1}, {2, 8, 1}, {8, 8, 1}};
+  const std::vector<Vec3> at = corners();
   (void)group.start(states_at(at));
   (void)group.add_event(Event{-1, 10.0, Vec3(5, 0.3, 0), 2});  // its ring crosses y = 0.3, 0.05..0.55 off the side
   const auto out = group.tick(GroupInput{10.0, states_at(at), {}});
