@@ -337,36 +337,34 @@ struct GroupSystem::Impl {
     return false;
   }
 
-  // The UAVs that arrived at the slot of an event still short of its m and were sent to hold on it (an
-  // event not on its own then, or a slot placed again): each holds outside it from now on where the rule
-  // lets it, leaving the UAVs still to come the room their avoidance asks for (hover_point.hpp).
-  void hold_outside(const std::vector<Vec3>& claims) {
+  // UAV v, on an event, is sent its slot again where the rule now puts its held point elsewhere (the same
+  // slot: its progress watch goes on).
+  void hold_again(std::size_t v, const std::vector<Vec3>& claims) {
+    const auto& sent = cov[v].sent;
+    const Goal g = event_goal(static_cast<int>(v), events[static_cast<std::size_t>(sent->event)].event,
+                              to_domain(sc, sent->position), claims);
+    if (g.hover == sent->hover) return;
+    cov[v].sent = g;
+    out.goals.push_back(g);
+  }
+
+  // Held points after this tick's arrivals and assignments (hover_point.hpp). A UAV that arrived at the slot
+  // of an event still short of its m while sent to hold on it (the event not on its own then, or a slot
+  // placed again) holds outside from now on where the rule lets it; new claims may lie where UAVs already
+  // hold outside their slots, and those whose held point the rule now moves are sent it.
+  void update_held_points(const std::vector<Vec3>& claims, bool new_claims) {
     for (const int v : arrived_now) {
       const auto vi = static_cast<std::size_t>(v);
       const auto& sent = cov[vi].sent;
       if (!sent || sent->kind != Goal::Kind::event || rec[vi].status != VehicleStatus::serving) continue;
       const EventRecord& e = events[static_cast<std::size_t>(sent->event)];
-      if (e.served || e.done) continue;
-      const Goal g = event_goal(v, e.event, to_domain(sc, sent->position), claims);
-      if (g.hover == sent->hover) continue;
-      cov[vi].sent = g;
-      out.goals.push_back(g);  // the same slot, already reached
+      if (!e.served && !e.done) hold_again(vi, claims);
     }
-  }
-
-  // New claims may lie where UAVs already on events hold outside their slots: each of those whose holding
-  // point the rule now moves (nearer its slot) gets its goal again, the same slot.
-  void refresh_hovers(const std::vector<Vec3>& claims) {
-    if (!(options.hover_offset > 0.0)) return;
+    if (!new_claims) return;
     for (std::size_t v = 0; v < rec.size(); ++v) {
       const auto& sent = cov[v].sent;
       if (!sent || !sent->hover || sent->kind != Goal::Kind::event) continue;
-      if (rec[v].status != VehicleStatus::assigned && rec[v].status != VehicleStatus::serving) continue;
-      const Event& event = events[static_cast<std::size_t>(sent->event)].event;
-      const Goal g = event_goal(static_cast<int>(v), event, to_domain(sc, sent->position), claims);
-      if (g.hover == sent->hover) continue;
-      cov[v].sent = g;
-      out.goals.push_back(g);  // the same slot: its progress watch goes on
+      if (rec[v].status == VehicleStatus::assigned || rec[v].status == VehicleStatus::serving) hold_again(v, claims);
     }
   }
 
@@ -471,9 +469,8 @@ struct GroupSystem::Impl {
       for (int v : e.holders) release(static_cast<std::size_t>(v));
       e.holders.clear();
     }
-    const std::vector<Vec3> claims = options.hover_offset > 0.0 && !outcome.assignments.empty()
-                                         ? handling.claimed_slots(fleet)
-                                         : std::vector<Vec3>{};
+    const bool holding = options.hover_offset > 0.0 && (!outcome.assignments.empty() || !arrived_now.empty());
+    const std::vector<Vec3> claims = holding ? handling.claimed_slots(fleet) : std::vector<Vec3>{};
     for (const Assignment& a : outcome.assignments) {
       EventRecord& e = events[static_cast<std::size_t>(a.event)];
       for (std::size_t k = 0; k < a.vehicles.size(); ++k) {
@@ -489,8 +486,7 @@ struct GroupSystem::Impl {
       out.assignments.push_back(a);
       free_changed = true;
     }
-    if (options.hover_offset > 0.0 && !arrived_now.empty()) hold_outside(handling.claimed_slots(fleet));
-    if (!outcome.assignments.empty()) refresh_hovers(claims);
+    if (holding) update_held_points(claims, !outcome.assignments.empty());
     arrived_now.clear();
     // Progress: an assigned UAV that has come no closer to its slot for a while is stalled; the free UAVs
     // are then re-placed clear of its way (apply_targets).
