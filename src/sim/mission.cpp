@@ -20,14 +20,12 @@
 #include "core/error.hpp"
 #include "core/frame.hpp"
 #include "core/messages.hpp"
-#include "individual/avoidance/neighbourhood.hpp"
-#include "individual/avoidance/safety_filter.hpp"
-#include "sim/fault_margin.hpp"
-#include "individual/individual_system.hpp"
-#include "individual/planning/flight_path.hpp"
+#include "individual/avoidance/avoidance_config.hpp"
+#include "individual/control/flight_stack.hpp"
 #include "sim/event_source.hpp"
+#include "sim/fault_margin.hpp"
+#include "sim/local_fleet.hpp"
 #include "sim/separation_watch.hpp"
-#include "vehicle/quadcopter_batch.hpp"
 
 namespace ef::sim {
 
@@ -78,14 +76,9 @@ struct Mission::Impl {
   Scenario sc;
   MissionOptions options;
   std::shared_ptr<const FreeSpace> space;  // the walls: the filter's wall barrier and the followers' clamp
-  avoidance::SafetyFilter filter;
+  avoidance::AvoidanceConfig avoid;        // the safety filter's configuration (with the fault margin)
   group::GroupSystem group;
-  std::vector<individual::IndividualSystem> uavs;
-  // One step's batch of physics (step_once), kept to spare the allocations.
-  std::vector<std::size_t> batch_vehicles;
-  std::vector<vehicle::Quadcopter*> batch_quads;
-  std::vector<const vehicle::RotorVector*> batch_commands;
-  planning::GridFlightPlanner planner;
+  std::unique_ptr<FleetLink> fleet;        // the Individual Systems, here or one process per UAV
   EventSource source;
   std::vector<std::string> event_sources;  // per event id: "scripted", "poisson" or "external"
   std::vector<bool> failure_applied;
@@ -109,82 +102,61 @@ struct Mission::Impl {
   mutable bool regions_cached = false;
 
   // Scratch.
-  std::vector<VehicleState> states;
-  std::vector<Setpoint> setpoints;
-  std::vector<Setpoint> unfiltered;   // the followers' set-points before the safety filter (flight log)
-  std::vector<std::uint8_t> passive;  // per flying UAV: landing (ignores its set-point)
-  std::vector<int> ids;               // per flying UAV: its vehicle index (the filter's tie-breaks)
-  std::vector<Vec3> commands;         // per flying UAV: what its position loop commands now
-  // Per vehicle: the velocity its last filtered set-point commands, while it flies them (not landing).
-  std::vector<std::optional<Vec3>> last_command;
-  std::vector<std::size_t> flying;
+  PeriodReport period;                // the current control period's
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
   std::vector<Vec3> watch_positions, watch_velocities;
   std::vector<std::uint8_t> watch_counted;
 
-  Impl(const Scenario& scenario, const MissionOptions& opts)
+  Impl(const Scenario& scenario, const MissionOptions& opts, std::unique_ptr<FleetLink> remote)
       : sc(scenario),
         options(opts),
         space(std::make_shared<const FreeSpace>(sc.grid, sc.domain.obstacles,
                                                 avoidance::avoidance_config(sc.vehicle).wall_clearance)),
-        filter(with_fault_margin(avoidance::avoidance_config(sc.vehicle), sc), space),
-        group(sc, group_options(sc, opts, filter.config())),
-        planner(sc.grid, flight_frame(sc.domain), space),
+        avoid(with_fault_margin(avoidance::avoidance_config(sc.vehicle), sc)),
+        group(sc, group_options(sc, opts, avoid)),
+        fleet(remote ? std::move(remote) : std::make_unique<LocalFleet>(sc, space, avoid)),
         source(sc),
         meter(start_positions(sc), sc.vehicle.separation, opts.record_trajectory),
         watch(sc.vehicle.separation, 30.0, kControlPeriod * control::FlightStack::step_seconds) {
     duration = options.duration ? options.duration : sc.duration;
-    auto config = individual::individual_config(sc.vehicle);
-    config.sensing = sc.sensing;
-    config.wind = sc.wind;
-    config.seed = sc.seed;
-    config.altitude = sc.domain.altitude;
-    config.space = space;
-    const auto starts = start_positions(sc);
-    uavs.reserve(sc.vehicles.size());
-    for (std::size_t i = 0; i < sc.vehicles.size(); ++i)
-      uavs.emplace_back(static_cast<int>(i), sc.vehicles[i].id, config, starts[i]);
+    if (fleet->size() != sc.vehicles.size()) throw MissionError("the fleet link's vehicles are not the scenario's");
+    const std::size_t n = fleet->size();
     failure_applied.assign(sc.failures.size(), false);
-    link_restore.assign(uavs.size(), std::nullopt);
-    taken_down.assign(uavs.size(), control::SupervisorVerdict::nominal);
-    held.assign(uavs.size(), 0);
-    degraded.assign(uavs.size(), 0);
-    restart_pending.assign(uavs.size(), 0);
-    if (options.record_flights) flight_log.emplace(uavs.size());
+    link_restore.assign(n, std::nullopt);
+    taken_down.assign(n, control::SupervisorVerdict::nominal);
+    held.assign(n, 0);
+    degraded.assign(n, 0);
+    restart_pending.assign(n, 0);
+    if (options.record_flights) flight_log.emplace(n);
     send(group.start(vehicle_states()));
   }
 
   double now() const { return static_cast<double>(steps) * control::FlightStack::step_seconds; }
-  int fleet_size() const { return static_cast<int>(uavs.size()); }
+  int fleet_size() const { return static_cast<int>(fleet->size()); }
 
   std::vector<VehicleState> vehicle_states() const {
     std::vector<VehicleState> out;
-    out.reserve(uavs.size());
-    for (const auto& u : uavs) out.push_back(u.state());
+    out.reserve(fleet->size());
+    for (std::size_t v = 0; v < fleet->size(); ++v) out.push_back(fleet->state(v));
     return out;
   }
 
   // The Group System's goals to the Individual Systems, which plan their paths.
   void send(const group::GroupOutput& output) {
-    const auto t0 = Clock::now();
-    for (const Goal& goal : output.goals) {
-      auto& uav = uavs[static_cast<std::size_t>(goal.vehicle)];
-      const Vec3 from = uav.state().position;
-      // Only where it holds changed (a UAV at its slot told to hold outside it): the same flight.
-      const bool same_slot = uav.has_goal() && goal.kind == Goal::Kind::event && uav.goal().kind == goal.kind &&
-                             uav.goal().event == goal.event && uav.goal().position == goal.position;
-      const bool planned = uav.set_goal(goal, planner);
-      if (!flight_log || same_slot) continue;
-      if (goal.kind == Goal::Kind::event && planned) {
-        std::vector<Vec3> path{from};
-        for (const Vec3& p : uav.remaining_path()) path.push_back(p);
-        flight_log->dispatched(goal.vehicle, goal.event, now(), from, goal.position, std::move(path));
-      } else {
-        flight_log->cancelled(goal.vehicle);
-      }
-    }
-    times.planning += seconds_since(t0);
+    for (const Goal& goal : output.goals)
+      if (auto outcome = fleet->set_goal(goal)) log_goal(*outcome);
+  }
+
+  // The flight log's record of a goal's outcome: a flight to an event's slot starts, or the one before
+  // ends. A resend of the same slot (only where the UAV holds changed) is the same flight.
+  void log_goal(GoalOutcome& outcome) {
+    if (!flight_log || outcome.same_flight) return;
+    const Goal& goal = outcome.goal;
+    if (goal.kind == Goal::Kind::event && outcome.planned)
+      flight_log->dispatched(goal.vehicle, goal.event, now(), outcome.from, goal.position, std::move(outcome.path));
+    else
+      flight_log->cancelled(goal.vehicle);
   }
 
   int add_event(const Vec3& position, int uavs_needed, double time, const std::string& origin) {
@@ -205,13 +177,13 @@ struct Mission::Impl {
       restart_pending[v] = 0;
       if (!group.set_failed(static_cast<int>(v), true)) return;
       if (flight_log) flight_log->cancelled(static_cast<int>(v));
-      uavs[v].land();
+      fleet->land(v);
       return;
     }
     if (group.vehicles()[v].status != VehicleStatus::failed) return;
     // Still in the air (landing, or falling after a cut): it takes over where it is, with no jump. On the
     // ground: a take-off to the altitude, once nothing is near its hover point.
-    const bool in_air = uavs[v].airborne();
+    const bool in_air = fleet->airborne(v);
     if (!in_air && !clear_above(v)) {
       restart_pending[v] = 1;
       return;
@@ -220,7 +192,7 @@ struct Mission::Impl {
     group.set_failed(static_cast<int>(v), false);
     if (flight_log) flight_log->cancelled(static_cast<int>(v));
     taken_down[v] = control::SupervisorVerdict::nominal;
-    uavs[v].restart(in_air ? uavs[v].state().position.z() : sc.domain.altitude);
+    fleet->restart(v, in_air ? fleet->state(v).position.z() : sc.domain.altitude);
   }
 
   void inject(const Failure& f, double t) {
@@ -232,11 +204,11 @@ struct Mission::Impl {
         fail(v, true);
         break;
       case FailureKind::link:
-        uavs[v].set_link(false);
+        fleet->set_link(v, false);
         if (f.duration) link_restore[v] = t + *f.duration;
         break;
       case FailureKind::rotor:
-        uavs[v].set_rotor_efficiency(f.rotor, f.efficiency);
+        fleet->set_rotor_efficiency(v, f.rotor, f.efficiency);
         break;
     }
   }
@@ -244,11 +216,11 @@ struct Mission::Impl {
   // Nothing airborne near the point above a landed vehicle where its take-off puts it (restart() places it
   // there hovering): twice the filter's safety distance, so that it is not born inside a neighbour's.
   bool clear_above(std::size_t v) const {
-    Vec3 p = uavs[v].state().position;
+    Vec3 p = fleet->state(v).position;
     p[2] = sc.domain.altitude;
-    const double clear = 2.0 * filter.config().safety_distance();
-    for (std::size_t i = 0; i < uavs.size(); ++i)
-      if (i != v && uavs[i].airborne() && (uavs[i].state().position - p).norm() < clear) return false;
+    const double clear = 2.0 * avoid.safety_distance();
+    for (std::size_t i = 0; i < fleet->size(); ++i)
+      if (i != v && fleet->airborne(i) && (fleet->state(i).position - p).norm() < clear) return false;
     return true;
   }
 
@@ -256,16 +228,15 @@ struct Mission::Impl {
   // degraded vehicle is a failure to the Group System (its work is handed on); a vehicle the watchdog
   // landed is free again once it is down and its link is back.
   void supervise(double t) {
-    for (std::size_t v = 0; v < uavs.size(); ++v) {
+    for (std::size_t v = 0; v < fleet->size(); ++v) {
       if (link_restore[v] && t >= *link_restore[v] - 1e-9) {
-        uavs[v].set_link(true);
+        fleet->set_link(v, true);
         link_restore[v].reset();
       }
-      const auto& supervisor = uavs[v].supervisor();
-      const auto verdict = supervisor.verdict();
+      const auto verdict = fleet->verdict(v);
       // A degraded vehicle cannot fly what it is asked (it would hold its event's slot and never arrive):
       // it lands, and its work is handed on.
-      if (supervisor.degraded() && !degraded[v]) {
+      if (fleet->degraded(v) && !degraded[v]) {
         degraded[v] = 1;
         fail(v, true);
       }
@@ -281,7 +252,7 @@ struct Mission::Impl {
         ++(verdict == control::SupervisorVerdict::cut ? supervisor_cuts : supervisor_landings);
         if (group.set_failed(static_cast<int>(v), true) && flight_log) flight_log->cancelled(static_cast<int>(v));
       }
-      if (taken_down[v] == control::SupervisorVerdict::landing && uavs[v].link_up()) restart_pending[v] = 1;
+      if (taken_down[v] == control::SupervisorVerdict::landing && fleet->link_up(v)) restart_pending[v] = 1;
       if (restart_pending[v]) fail(v, false);
     }
   }
@@ -302,74 +273,44 @@ struct Mission::Impl {
   }
 
   void control_tick() {
-    flying.clear();
-    for (std::size_t i = 0; i < uavs.size(); ++i)
-      if (uavs[i].airborne()) flying.push_back(i);
-    states.resize(flying.size());
-    setpoints.resize(flying.size());
-    passive.resize(flying.size());
-    ids.resize(flying.size());
-    commands.resize(flying.size());
-    last_command.resize(uavs.size());
-    auto t0 = Clock::now();
-    for (std::size_t k = 0; k < flying.size(); ++k) {
-      // The safety filter works on what each UAV measures of itself and sends its neighbours (sensing).
-      states[k] = uavs[flying[k]].measured_state();
-      setpoints[k] = uavs[flying[k]].control();
-      // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
-      // So does one that its watchdog holds or whose link is down.
-      passive[k] = uavs[flying[k]].obeys_setpoints() ? 0 : 1;
-      ids[k] = states[k].vehicle;
-      const std::size_t v = flying[k];
-      commands[k] = passive[k] == 0 ? last_command[v].value_or(states[k].velocity) : states[k].velocity;
-    }
-    times.following += seconds_since(t0);
-    watch_positions.resize(uavs.size());
-    watch_velocities.resize(uavs.size());
-    watch_counted.resize(uavs.size());
-    for (std::size_t i = 0; i < uavs.size(); ++i) {
-      const VehicleState s = uavs[i].state();
+    const std::size_t n = fleet->size();
+    watch_positions.resize(n);
+    watch_velocities.resize(n);
+    watch_counted.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const VehicleState s = fleet->state(i);
       watch_positions[i] = s.position;
       watch_velocities[i] = s.velocity;
-      watch_counted[i] = uavs[i].airborne() && !uavs[i].landing_or_landed() ? 1 : 0;
+      watch_counted[i] = fleet->airborne(i) && !fleet->landing_or_landed(i) ? 1 : 0;
     }
     watch.list_pairs(watch_positions, watch_velocities, watch_counted);
-    if (flight_log) unfiltered = setpoints;
-    t0 = Clock::now();
-    filter.filter(states, setpoints, passive, ids, commands);
-    times.avoidance += seconds_since(t0);
-    std::fill(last_command.begin(), last_command.end(), std::nullopt);
-    for (std::size_t k = 0; k < flying.size(); ++k)
-      if (passive[k] == 0) last_command[flying[k]] = avoidance::commanded_velocity(filter.config(), states[k], setpoints[k]);
     const double t = now();
-    for (std::size_t k = 0; k < flying.size(); ++k) {
-      const std::size_t v = flying[k];
-      meter.moved(v, uavs[v].state().position);  // the true path
-      if (flight_log) {
-        const bool changed = setpoints[k].position != unfiltered[k].position ||
-                             setpoints[k].velocity != unfiltered[k].velocity ||
-                             setpoints[k].acceleration != unfiltered[k].acceleration;
-        flight_log->control_tick(static_cast<int>(v), changed);
-      }
-      if (auto arrival = uavs[v].arrival()) {
-        arrival->time = t;  // stamped by the mission's clock
+    fleet->begin_period(t, period);
+    for (GoalOutcome& outcome : period.goals) log_goal(outcome);
+    auto arrival = period.arrivals.begin();
+    for (std::size_t k = 0; k < period.flying.size(); ++k) {
+      const std::size_t v = period.flying[k];
+      meter.moved(v, watch_positions[v]);  // the true path
+      if (flight_log) flight_log->control_tick(static_cast<int>(v), period.changed[k] != 0);
+      if (arrival != period.arrivals.end() && arrival->vehicle == static_cast<int>(v)) {
         group.report(*arrival);
         if (flight_log) flight_log->arrived(static_cast<int>(v), t);
+        ++arrival;
       }
     }
   }
 
   void sample() {
     const auto t0 = Clock::now();
-    positions.resize(uavs.size());
-    counted.resize(uavs.size());
-    for (std::size_t i = 0; i < uavs.size(); ++i) {
-      positions[i] = uavs[i].state().position;
-      counted[i] = uavs[i].airborne() && !uavs[i].landing_or_landed() ? 1 : 0;
+    positions.resize(fleet->size());
+    counted.resize(fleet->size());
+    for (std::size_t i = 0; i < fleet->size(); ++i) {
+      positions[i] = fleet->state(i).position;
+      counted[i] = fleet->airborne(i) && !fleet->landing_or_landed(i) ? 1 : 0;
     }
     meter.sample(now(), positions, counted);
     if (flight_log)
-      for (std::size_t i = 0; i < uavs.size(); ++i) flight_log->sample(static_cast<int>(i), now(), positions[i]);
+      for (std::size_t i = 0; i < fleet->size(); ++i) flight_log->sample(static_cast<int>(i), now(), positions[i]);
     times.metrics += seconds_since(t0);
   }
 
@@ -377,30 +318,10 @@ struct Mission::Impl {
     if (steps % kGroupPeriod == 0) group_tick();
     if (steps % kControlPeriod == 0) control_tick();
     const auto t0 = Clock::now();
-    // Vehicles that are landing ignore set-points but still fly their descent. The controllers one by
-    // one, then the physics of the whole fleet together, four vehicles at a time (the same result).
-    batch_vehicles.clear();
-    batch_quads.clear();
-    batch_commands.clear();
-    for (std::size_t k = 0; k < flying.size(); ++k) {
-      auto& uav = uavs[flying[k]];
-      if (!uav.begin_step(setpoints[k])) continue;
-      auto& stack = uav.flight_stack();
-      if (stack.physics_substeps() != 1) {
-        stack.step_physics();
-        stack.end_step();
-        continue;
-      }
-      batch_vehicles.push_back(flying[k]);
-      batch_quads.push_back(&stack.physics());
-      batch_commands.push_back(&stack.rotor_command());
-    }
-    vehicle::step_quadcopters(batch_quads.data(), batch_commands.data(), batch_quads.size(),
-                              control::FlightStack::step_seconds);
-    for (const std::size_t v : batch_vehicles) uavs[v].end_step();
+    fleet->step();
     times.dynamics += seconds_since(t0);
     if (!watch.idle()) {
-      for (std::size_t k = 0; k < flying.size(); ++k) watch_positions[flying[k]] = uavs[flying[k]].state().position;
+      for (const std::size_t v : period.flying) watch_positions[v] = fleet->position(v);
       watch.measure(watch_positions);
     }
     ++steps;
@@ -409,8 +330,8 @@ struct Mission::Impl {
 
   bool all_settled() const {
     const auto& rec = group.vehicles();
-    for (std::size_t i = 0; i < uavs.size(); ++i)
-      if (rec[i].status == VehicleStatus::free && uavs[i].distance_to_goal() > sc.vehicle.arrival_radius) return false;
+    for (std::size_t i = 0; i < fleet->size(); ++i)
+      if (rec[i].status == VehicleStatus::free && fleet->distance_to_goal(i) > sc.vehicle.arrival_radius) return false;
     return true;
   }
 
@@ -436,7 +357,9 @@ struct Mission::Impl {
 };
 
 Mission::Mission(const Scenario& scenario, const MissionOptions& options)
-    : impl_(std::make_unique<Impl>(scenario, options)) {}
+    : impl_(std::make_unique<Impl>(scenario, options, nullptr)) {}
+Mission::Mission(const Scenario& scenario, const MissionOptions& options, std::unique_ptr<FleetLink> fleet)
+    : impl_(std::make_unique<Impl>(scenario, options, std::move(fleet))) {}
 Mission::~Mission() = default;
 
 int Mission::submit_event(const Vec3& position, int uavs) {
@@ -499,6 +422,10 @@ WaitBreakdown Mission::wait_breakdown() const {
 
 BlockTimes Mission::block_times() const {
   BlockTimes t = impl_->times;
+  const LinkTimes link = impl_->fleet->times();
+  t.following = link.following;
+  t.avoidance = link.avoidance;
+  t.planning = link.planning;
   const auto g = impl_->group.times();
   t.coverage = g.coverage;
   t.recoverage = g.recoverage;
@@ -511,16 +438,16 @@ std::vector<VehicleView> Mission::vehicles() const {
   const Impl& m = *impl_;
   const auto& rec = m.group.vehicles();
   std::vector<VehicleView> out;
-  for (std::size_t i = 0; i < m.uavs.size(); ++i) {
-    const auto s = m.uavs[i].state();
+  for (std::size_t i = 0; i < m.fleet->size(); ++i) {
+    const auto s = m.fleet->state(i);
     VehicleView v;
-    v.id = m.uavs[i].id();
+    v.id = m.fleet->id(i);
     v.position = s.position;
     v.velocity = s.velocity;
     v.status = rec[i].status;
     v.event = rec[i].event;
-    v.path = m.uavs[i].remaining_path();
-    v.goal = m.uavs[i].has_goal() ? m.uavs[i].goal().position : s.position;
+    v.path = m.fleet->remaining_path(i);
+    v.goal = m.fleet->has_goal(i) ? m.fleet->goal(i).position : s.position;
     v.distance_flown = m.meter.distance_flown(i);
     out.push_back(std::move(v));
   }
@@ -536,7 +463,7 @@ std::vector<EventView> Mission::events() const {
     v.time = e.event.time;
     v.position = e.event.position;
     v.uavs = e.event.uavs;
-    for (int k : e.ever) v.vehicles.push_back(m.uavs[static_cast<std::size_t>(k)].id());
+    for (int k : e.ever) v.vehicles.push_back(m.fleet->id(static_cast<std::size_t>(k)));
     v.served = e.served;
     v.done = e.done;
     v.rejected = e.rejected;
@@ -577,7 +504,7 @@ MissionMetrics Mission::metrics() const {
   out.stalls_resolved = m.group.stalls().resolved;
   out.stalls_respaced = m.group.stalls().respaced;
   out.stall_rejections = m.group.stalls().rejected;
-  for (const auto& u : m.uavs) out.planning_failures += u.planning_failures();
+  for (std::size_t i = 0; i < m.fleet->size(); ++i) out.planning_failures += m.fleet->planning_failures(i);
   out.supervisor_holds = m.supervisor_holds;
   out.supervisor_landings = m.supervisor_landings;
   out.supervisor_cuts = m.supervisor_cuts;

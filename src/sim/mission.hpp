@@ -15,6 +15,7 @@
 #include "core/scenario.hpp"
 #include "core/vec.hpp"
 #include "group/group_system.hpp"
+#include "sim/fleet_link.hpp"
 #include "sim/flight_log.hpp"
 #include "sim/metrics.hpp"
 #include "sim/wait_breakdown.hpp"
@@ -109,6 +110,9 @@ struct BlockTimes {
 class Mission {
  public:
   Mission(const Scenario& scenario, const MissionOptions& options);
+  // The same mission with its Individual Systems behind `fleet` (one process per UAV, say:
+  // bridge/remote_fleet.hpp) instead of in this process. Its vehicles are the scenario's, in order.
+  Mission(const Scenario& scenario, const MissionOptions& options, std::unique_ptr<FleetLink> fleet);
   ~Mission();
   Mission(const Mission&) = delete;
   Mission& operator=(const Mission&) = delete;

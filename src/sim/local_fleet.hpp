@@ -1,0 +1,76 @@
+// The Individual Systems in the mission's own process (fleet_link.hpp): every UAV's Individual System,
+// the safety filter across the fleet in one call (the batched form of each UAV's own filter, the same
+// result: tests/avoidance/vehicle_filter_test.cpp), and the fleet's physics four vehicles at a time.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/free_space.hpp"
+#include "core/scenario.hpp"
+#include "individual/avoidance/safety_filter.hpp"
+#include "individual/individual_system.hpp"
+#include "individual/planning/flight_path.hpp"
+#include "sim/fleet_link.hpp"
+#include "vehicle/quadcopter_batch.hpp"
+
+namespace ef::sim {
+
+class LocalFleet final : public FleetLink {
+ public:
+  // `avoidance`: the filter's configuration (the scenario's, with its fault margin).
+  LocalFleet(const Scenario& scenario, std::shared_ptr<const FreeSpace> space,
+             const avoidance::AvoidanceConfig& avoidance);
+
+  std::size_t size() const override { return uavs_.size(); }
+  const std::string& id(std::size_t v) const override { return uavs_[v].id(); }
+  VehicleState state(std::size_t v) const override { return uavs_[v].state(); }
+  bool airborne(std::size_t v) const override { return uavs_[v].airborne(); }
+  bool landing_or_landed(std::size_t v) const override { return uavs_[v].landing_or_landed(); }
+  bool link_up(std::size_t v) const override { return uavs_[v].link_up(); }
+  control::SupervisorVerdict verdict(std::size_t v) const override { return uavs_[v].supervisor().verdict(); }
+  bool degraded(std::size_t v) const override { return uavs_[v].supervisor().degraded(); }
+  bool has_goal(std::size_t v) const override { return uavs_[v].has_goal(); }
+  Goal goal(std::size_t v) const override { return uavs_[v].goal(); }
+  std::vector<Vec3> remaining_path(std::size_t v) const override { return uavs_[v].remaining_path(); }
+  double distance_to_goal(std::size_t v) const override { return uavs_[v].distance_to_goal(); }
+  int planning_failures(std::size_t v) const override { return uavs_[v].planning_failures(); }
+
+  std::optional<GoalOutcome> set_goal(const Goal& goal) override;
+  void land(std::size_t v) override { uavs_[v].land(); }
+  void restart(std::size_t v, double altitude_z) override { uavs_[v].restart(altitude_z); }
+  void set_link(std::size_t v, bool up) override { uavs_[v].set_link(up); }
+  void set_rotor_efficiency(std::size_t v, int rotor, double efficiency) override {
+    uavs_[v].set_rotor_efficiency(rotor, efficiency);
+  }
+
+  void begin_period(double t, PeriodReport& report) override;
+  void step() override;
+  Vec3 position(std::size_t v) const override { return uavs_[v].state().position; }
+  LinkTimes times() const override { return times_; }
+
+ private:
+  std::vector<individual::IndividualSystem> uavs_;
+  planning::GridFlightPlanner planner_;
+  avoidance::SafetyFilter filter_;
+  // One period's fleet, and one step's batch of physics, kept to spare the allocations.
+  std::vector<std::size_t> flying_;
+  std::vector<VehicleState> states_;
+  std::vector<Setpoint> setpoints_, unfiltered_;
+  std::vector<std::uint8_t> passive_;  // per flying UAV: it ignores its set-point (landing, say)
+  std::vector<int> ids_;               // per flying UAV: its vehicle index (the filter's tie-breaks)
+  std::vector<Vec3> commands_;         // per flying UAV: what its position loop commands now
+  // Per vehicle: the velocity its last filtered set-point commands, while it flies them (not landing).
+  std::vector<std::optional<Vec3>> last_command_;
+  std::vector<std::size_t> batch_vehicles_;
+  std::vector<vehicle::Quadcopter*> batch_quads_;
+  std::vector<const vehicle::RotorVector*> batch_commands_;
+  LinkTimes times_;
+};
+
+// The Individual Systems' configuration for a scenario's vehicles (faults, walls and altitude included),
+// shared by both fleets.
+individual::IndividualConfig fleet_individual_config(const Scenario& scenario, std::shared_ptr<const FreeSpace> space);
+
+}  // namespace ef::sim
