@@ -19,6 +19,10 @@
 
 namespace ef::sim {
 
+// The mission's control period: the path followers, the avoidance and the arrival reports run once every
+// this many 1 ms physics steps (100 Hz, the position loop's rate).
+constexpr int kStepsPerControlPeriod = 10;
+
 // What became of a goal: planned or not, from where, on which path (the flight log's dispatch).
 struct GoalOutcome {
   Goal goal;

@@ -5,6 +5,7 @@
 
 #include "core/frame.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
+#include "sim/fault_margin.hpp"
 
 namespace ef::sim {
 
@@ -21,6 +22,27 @@ individual::IndividualConfig fleet_individual_config(const Scenario& sc, std::sh
   config.altitude = sc.domain.altitude;
   config.space = std::move(space);
   return config;
+}
+
+std::vector<std::string> vehicle_ids(const Scenario& sc) {
+  std::vector<std::string> out;
+  for (const auto& v : sc.vehicles) out.push_back(v.id);
+  return out;
+}
+
+std::vector<Vec3> vehicle_starts(const Scenario& sc) {
+  std::vector<Vec3> out;
+  for (const auto& v : sc.vehicles) out.push_back(to_flight(sc, v.start));
+  return out;
+}
+
+std::shared_ptr<const FreeSpace> mission_space(const Scenario& sc) {
+  return std::make_shared<const FreeSpace>(sc.grid, sc.domain.obstacles,
+                                           avoidance::avoidance_config(sc.vehicle).wall_clearance);
+}
+
+avoidance::AvoidanceConfig mission_avoidance(const Scenario& sc) {
+  return with_fault_margin(avoidance::avoidance_config(sc.vehicle), sc);
 }
 
 LocalFleet::LocalFleet(const Scenario& sc, std::shared_ptr<const FreeSpace> space,

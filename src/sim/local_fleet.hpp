@@ -69,6 +69,15 @@ class LocalFleet final : public FleetLink {
   LinkTimes times_;
 };
 
+// The free space the mission's vehicles keep their wall clearance in, and the safety filter's
+// configuration (the scenario's vehicle, with its fault margin): what every fleet is built with.
+std::shared_ptr<const FreeSpace> mission_space(const Scenario& scenario);
+avoidance::AvoidanceConfig mission_avoidance(const Scenario& scenario);
+
+// The scenario's vehicles' ids and starts (flight coordinates), in order.
+std::vector<std::string> vehicle_ids(const Scenario& scenario);
+std::vector<Vec3> vehicle_starts(const Scenario& scenario);
+
 // The Individual Systems' configuration for a scenario's vehicles (faults, walls and altitude included),
 // shared by both fleets.
 individual::IndividualConfig fleet_individual_config(const Scenario& scenario, std::shared_ptr<const FreeSpace> space);

@@ -32,7 +32,7 @@ namespace ef::sim {
 namespace {
 
 constexpr int kGroupPeriod = 100;   // steps (ms): the Group System runs at 10 Hz
-constexpr int kControlPeriod = 10;  // the path follower and avoidance at 100 Hz (the position loop's rate)
+constexpr int kControlPeriod = kStepsPerControlPeriod;  // the path follower and avoidance at 100 Hz
 constexpr int kSamplePeriod = 20;   // metrics and trajectory at 50 Hz (cli.md: at least 50 samples/s)
 // Without a duration the mission ends when every event is served or rejected (cli.md), once the free UAVs
 // have settled at their coverage targets, or this long after the last event was done if they cannot.
@@ -64,11 +64,6 @@ group::GroupOptions group_options(const Scenario& sc, const MissionOptions& opti
   return g;
 }
 
-std::vector<Vec3> start_positions(const Scenario& sc) {
-  std::vector<Vec3> out;
-  for (const auto& v : sc.vehicles) out.push_back(to_flight(sc, v.start));
-  return out;
-}
 
 }  // namespace
 
@@ -111,13 +106,12 @@ struct Mission::Impl {
   Impl(const Scenario& scenario, const MissionOptions& opts, std::unique_ptr<FleetLink> remote)
       : sc(scenario),
         options(opts),
-        space(std::make_shared<const FreeSpace>(sc.grid, sc.domain.obstacles,
-                                                avoidance::avoidance_config(sc.vehicle).wall_clearance)),
-        avoid(with_fault_margin(avoidance::avoidance_config(sc.vehicle), sc)),
+        space(mission_space(sc)),
+        avoid(mission_avoidance(sc)),
         group(sc, group_options(sc, opts, avoid)),
         fleet(remote ? std::move(remote) : std::make_unique<LocalFleet>(sc, space, avoid)),
         source(sc),
-        meter(start_positions(sc), sc.vehicle.separation, opts.record_trajectory),
+        meter(vehicle_starts(sc), sc.vehicle.separation, opts.record_trajectory),
         watch(sc.vehicle.separation, 30.0, kControlPeriod * control::FlightStack::step_seconds) {
     duration = options.duration ? options.duration : sc.duration;
     if (fleet->size() != sc.vehicles.size()) throw MissionError("the fleet link's vehicles are not the scenario's");
