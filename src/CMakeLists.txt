@@ -44,9 +44,11 @@ if(EVENTFLEET_MPI)
   target_compile_definitions(ef_sweep PRIVATE EVENTFLEET_HAVE_MPI=1)
 endif()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge.cmake)  # DDS: `eventfleet fleet`, `ground`, `uav`
+
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(eventfleet ${app_srcs})
-target_link_libraries(eventfleet PRIVATE ef_scenario ef_commands ef_sweep ef_sim ef_group ef_individual ef_io ef_dispatch ef_coverage ef_planning ef_control
+target_link_libraries(eventfleet PRIVATE ef_bridge ef_scenario ef_commands ef_sweep ef_sim ef_group ef_individual ef_io ef_dispatch ef_coverage ef_planning ef_control
                       ef_following ef_avoidance ef_vehicle ef_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(eventfleet PRIVATE EVENTFLEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -91,7 +93,7 @@ set_target_properties(ef_all PROPERTIES EXPORT_NAME eventfleet)
 install(TARGETS eventfleet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${ef_libraries} ef_all EXPORT eventfleetTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION include/eventfleet
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "server" EXCLUDE PATTERN "app" EXCLUDE PATTERN "python" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "server" EXCLUDE PATTERN "bridge" EXCLUDE PATTERN "app" EXCLUDE PATTERN "python" EXCLUDE)
 install(EXPORT eventfleetTargets NAMESPACE eventfleet:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/eventfleet)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/eventfleetConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/eventfleetConfig.cmake

@@ -16,6 +16,7 @@ void add_run_command(CLI::App& root, int& exit_code);
 void add_check_command(CLI::App& root, int& exit_code);
 void add_serve_command(CLI::App& root, int& exit_code);
 void add_sweep_command(CLI::App& root, int& exit_code);
+void add_fleet_commands(CLI::App& root, int& exit_code);  // fleet, ground, uav (fleet.cpp)
 
 using commands::prepare_out_dir;  // commands/out_dir.hpp
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "bridge/bridge_error.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   ef::app::add_check_command(root, exit_code);
   ef::app::add_serve_command(root, exit_code);
   ef::app::add_sweep_command(root, exit_code);
+  ef::app::add_fleet_commands(root, exit_code);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,6 +35,9 @@ int main(int argc, char** argv) {
   } catch (const ef::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const ef::bridge::BridgeError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // a peer process or the middleware failed
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return 1;

@@ -13,25 +13,14 @@
 
 #include "app/builtin_scenarios.hpp"
 #include "app/commands.hpp"
+#include "app/run_args.hpp"
 #include "core/error.hpp"
 #include "scenario/load_scenario.hpp"
 #include "commands/run_mission.hpp"
 
 namespace ef::app {
 
-namespace {
-
-struct RunArgs {
-  std::string scenario;
-  bool json = false;
-  std::string out;
-  std::string policy = "paper";
-  std::string queue = "wait";
-  std::optional<double> duration;
-  bool quiet = false;
-};
-
-void run(const RunArgs& args) {
+void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet) {
   const bool builtin = args.scenario.empty();
   const Scenario scenario =
       builtin ? parse_scenario(builtin_scenario("paper-fig8"), "built-in:paper-fig8.yaml",
@@ -49,6 +38,7 @@ void run(const RunArgs& args) {
   request.duration = args.duration;
   request.out = out_dir;
   request.progress = args.quiet ? nullptr : &std::cerr;
+  request.fleet = fleet;
   const commands::RunOutcome outcome = commands::run_mission(scenario, request);
   const auto& metrics = outcome.metrics;
   const auto& events = outcome.events;
@@ -84,13 +74,8 @@ void run(const RunArgs& args) {
   }
 }
 
-}  // namespace
-
-void add_run_command(CLI::App& root, int& exit_code) {
-  auto args = std::make_shared<RunArgs>();
-  auto* sub = root.add_subcommand("run", "the main job: serve the scenario's events with the whole fleet simulated "
-                                         "(without SCENARIO: the paper's Fig. 8)");
-  sub->add_option("scenario", args->scenario, "scenario file (default: the built-in paper-fig8)");
+void add_run_options(CLI::App* sub, RunArgs& a) {
+  auto* args = &a;
   sub->add_flag("--json", args->json, "print the result as one JSON document");
   sub->add_option("--out", args->out, "write summary.json, trajectory.csv, events.csv and the figures here");
   sub->add_option("--policy", args->policy, "coverage policy between events")
@@ -100,8 +85,16 @@ void add_run_command(CLI::App& root, int& exit_code) {
       ->check(CLI::IsMember({"hold", "wait"}));
   sub->add_option("--duration", args->duration, "simulated seconds (overrides the scenario's duration)");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+}
+
+void add_run_command(CLI::App& root, int& exit_code) {
+  auto args = std::make_shared<RunArgs>();
+  auto* sub = root.add_subcommand("run", "the main job: serve the scenario's events with the whole fleet simulated "
+                                         "(without SCENARIO: the paper's Fig. 8)");
+  sub->add_option("scenario", args->scenario, "scenario file (default: the built-in paper-fig8)");
+  add_run_options(sub, *args);
   sub->callback([args, &exit_code] {
-    run(*args);
+    run_and_print(*args, nullptr);
     exit_code = 0;
   });
 }

@@ -43,7 +43,7 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   options.record_trajectory = !request.out.empty();
   options.record_flights = true;  // for the summary's wait_breakdown
   options.duration = request.duration;
-  sim::Mission mission(scenario, options);
+  sim::Mission mission(scenario, options, request.fleet ? request.fleet(scenario) : nullptr);
   const int dims = scenario.domain.dims;
 
   // The Fig. 8 snapshots: one whenever the fleet's assignment changes (a dispatch, an arrival, a

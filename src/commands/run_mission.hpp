@@ -6,6 +6,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -18,12 +20,16 @@
 
 namespace ef::commands {
 
+// Where the mission's Individual Systems are (sim/fleet_link.hpp); null: in this process.
+using FleetFactory = std::function<std::unique_ptr<sim::FleetLink>(const Scenario&)>;
+
 struct RunRequest {
   std::string policy = "paper";  // paper, lloyd or static
   std::string queue = "wait";    // wait or hold
   std::optional<double> duration;
   std::filesystem::path out;     // empty: no files; otherwise an existing folder (prepare_out_dir)
   std::ostream* progress = nullptr;  // a progress line every 2 s of wall time
+  FleetFactory fleet;                // `eventfleet fleet`: one process per UAV
 };
 
 struct RunOutcome {

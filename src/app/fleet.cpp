@@ -1,0 +1,159 @@
+// `eventfleet fleet SCENARIO` (cli.md, normative), `eventfleet ground SCENARIO` and `eventfleet uav
+// SCENARIO --id X`: the mission of `run` as a fleet of processes on DDS (bridge/). `ground` is the Group
+// System's process; `uav` one UAV's (its Individual System and its simulated vehicle); `fleet` starts one
+// `uav` process per vehicle on this host, is the ground process itself, waits for them, and prints what
+// `run` prints. Lock-step on the simulated clock: the same seed flies the same mission as `run`.
+//
+// DDS stays on this host unless CYCLONEDDS_URI says otherwise: without it, the processes use loopback
+// only, unicast discovery, and up to 200 participants per host (Cyclone's MaxAutoParticipantIndex).
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "app/run_args.hpp"
+#include "bridge/dds.hpp"
+#include "bridge/remote_fleet.hpp"
+#include "bridge/uav_process.hpp"
+#include "core/error.hpp"
+#include "scenario/load_scenario.hpp"
+
+extern char** environ;
+
+namespace ef::app {
+
+namespace {
+
+// Loopback only, no multicast, unicast discovery of the participants on this host.
+constexpr const char* kHostOnlyConfig =
+    "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<MaxAutoParticipantIndex>200</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+    "</Discovery></Domain></CycloneDDS>";
+
+void keep_to_this_host() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (!uri || !*uri) setenv("CYCLONEDDS_URI", kHostOnlyConfig, 1);
+}
+
+std::string new_session() {
+  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+  return fmt::format("{}_{}", static_cast<long>(getpid()), static_cast<long long>(now % 1000000007));
+}
+
+struct Children {
+  std::vector<pid_t> pids;
+  ~Children() {
+    for (pid_t p : pids) kill(p, SIGTERM);
+    for (pid_t p : pids) waitpid(p, nullptr, 0);
+  }
+  // Waits for every child; the names of those that failed.
+  std::vector<std::string> wait_all(const std::vector<std::string>& names) {
+    std::vector<std::string> failed;
+    for (std::size_t k = 0; k < pids.size(); ++k) {
+      int status = 0;
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      pid_t done = 0;
+      while ((done = waitpid(pids[k], &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (done == 0) {
+        kill(pids[k], SIGKILL);
+        waitpid(pids[k], &status, 0);
+        failed.push_back(names[k] + " (did not end)");
+      } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        failed.push_back(names[k]);
+      }
+    }
+    pids.clear();
+    return failed;
+  }
+};
+
+void fly_fleet(const RunArgs& args, bool spawn) {
+  if (args.scenario.empty()) throw InputError("SCENARIO: `fleet` and `ground` need a scenario file");
+  const Scenario scenario = load_scenario(args.scenario);
+  keep_to_this_host();
+  const std::uint32_t domain = bridge::ros_domain_id();
+  std::string session = spawn ? new_session() : std::string();
+  if (const char* s = std::getenv("EVENTFLEET_SESSION"); !spawn && s) session = s;
+  Children children;
+  std::vector<std::string> names;
+  if (spawn) {
+    const std::string self = "/proc/self/exe";
+    for (const auto& v : scenario.vehicles) {
+      std::vector<std::string> argv{"eventfleet", "uav", args.scenario, "--id", v.id, "--session", session};
+      std::vector<char*> cargv;
+      for (auto& a : argv) cargv.push_back(a.data());
+      cargv.push_back(nullptr);
+      pid_t pid = 0;
+      if (posix_spawn(&pid, self.c_str(), nullptr, nullptr, cargv.data(), environ) != 0)
+        throw bridge::BridgeError("cannot start the UAV process for " + v.id);
+      children.pids.push_back(pid);
+      names.push_back(v.id);
+    }
+  }
+  run_and_print(args, [&](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session); });
+  if (spawn) {
+    const auto failed = children.wait_all(names);
+    if (!failed.empty()) {
+      std::string list;
+      for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+      throw bridge::BridgeError("UAV processes that failed: " + list);
+    }
+  }
+}
+
+}  // namespace
+
+void add_fleet_commands(CLI::App& root, int& exit_code) {
+  auto fleet_args = std::make_shared<RunArgs>();
+  auto* fleet = root.add_subcommand(
+      "fleet", "the mission of `run` as processes on DDS: this one the Group System, one per UAV (started here)");
+  fleet->add_option("scenario", fleet_args->scenario, "scenario file")->required();
+  add_run_options(fleet, *fleet_args);
+  fleet->callback([fleet_args, &exit_code] {
+    fly_fleet(*fleet_args, true);
+    exit_code = 0;
+  });
+
+  auto ground_args = std::make_shared<RunArgs>();
+  auto* ground = root.add_subcommand(
+      "ground", "the Group System's process of a fleet on DDS: waits for one `eventfleet uav` per vehicle");
+  ground->add_option("scenario", ground_args->scenario, "scenario file")->required();
+  add_run_options(ground, *ground_args);
+  ground->callback([ground_args, &exit_code] {
+    fly_fleet(*ground_args, false);
+    exit_code = 0;
+  });
+
+  struct UavArgs {
+    std::string scenario, id, session;
+  };
+  auto uav_args = std::make_shared<UavArgs>();
+  auto* uav = root.add_subcommand("uav", "one UAV's process of a fleet on DDS: its Individual System and vehicle");
+  uav->add_option("scenario", uav_args->scenario, "scenario file")->required();
+  uav->add_option("--id", uav_args->id, "the vehicle's id in the scenario's fleet")->required();
+  uav->add_option("--session", uav_args->session, "the fleet's session (its DDS partition; `fleet` sets it)");
+  uav->callback([uav_args, &exit_code] {
+    const Scenario scenario = load_scenario(uav_args->scenario);
+    keep_to_this_host();
+    bridge::UavProcessOptions options;
+    options.domain = bridge::ros_domain_id();
+    options.session = uav_args->session;
+    bridge::run_uav_process(scenario, uav_args->id, options);
+    exit_code = 0;
+  });
+}
+
+}  // namespace ef::app

@@ -1,0 +1,29 @@
+// What `run` shares with `fleet` and `ground` (cli.md: "Same options as run, the same --json document"):
+// the options, and the mission flown and printed, with its Individual Systems here or behind a fleet link.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands/run_mission.hpp"
+
+namespace ef::app {
+
+struct RunArgs {
+  std::string scenario;
+  bool json = false;
+  std::string out;
+  std::string policy = "paper";
+  std::string queue = "wait";
+  std::optional<double> duration;
+  bool quiet = false;
+};
+
+// --json, --out, --policy, --queue, --duration, --quiet.
+void add_run_options(CLI::App* sub, RunArgs& args);
+// Flies the mission (`fleet`: null for the in-process fleet) and prints it as `run` does.
+void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet);
+
+}  // namespace ef::app
