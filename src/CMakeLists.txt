@@ -33,6 +33,7 @@ ef_library(control    individual/control    ef_vehicle ef_core)
 ef_library(following  individual/following  ef_core)
 ef_library(avoidance  individual/avoidance  ef_core)
 ef_library(io         io                    ef_core PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+target_link_libraries(ef_io PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)  # io/mcap: the chunks' compression
 ef_library(dispatch   group/dispatch        ef_coverage ef_planning ef_core)
 ef_library(group      group/.               ef_dispatch ef_coverage ef_core)          # Fig. 1
 ef_library(individual individual/.          ef_planning ef_following ef_control ef_vehicle ef_core)  # Fig. 4

@@ -40,7 +40,7 @@ ef_test(control    ef_control ef_vehicle ef_core)
 ef_test(following  ef_following ef_core)
 ef_test(avoidance  ef_avoidance ef_individual ef_core)   # the wall barrier flies the full vehicle
 ef_test(track      ef_sim)   # Figs. 10-11, swaps N = 2..32, random crossings (sizes: docs/avoidance.md)
-ef_test(io         ef_io ef_core)
+ef_test(io         ef_io ef_core PkgConfig::ZSTD PkgConfig::LZ4)   # the figures; MCAP, read back with zstd and lz4
 ef_test(group      ef_group ef_dispatch ef_core)
 ef_test(sim        ef_sim)
 ef_test(sweep      ef_sweep ef_sim ef_core)   # sweep files, the table, resuming, the run pool
@@ -49,13 +49,15 @@ if(EVENTFLEET_MPI)
   target_compile_definitions(test_cli PRIVATE EVENTFLEET_HAVE_MPI=1)  # the sweep's mpirun test
 endif()
 ef_test(fuzz       ef_fuzz_harness)   # the fuzzers' seeds and regressions, replayed (fuzz/README.md)
-ef_test(campaign   ef_sim ef_core)   # randomized missions against the invariants (docs/campaign.md)
+ef_test(campaign   ef_sim ef_core)
+ef_test(bridge     ef_bridge)   # DDS: the messages, and `eventfleet fleet` against `run` (cli.md)   # randomized missions against the invariants (docs/campaign.md)
 # The soak (docs/soak.md): 100 UAVs for minutes of simulated time, too slow for the sanitized build, whose
 # suite does not list it.
 if(NOT EVENTFLEET_SANITIZE)
   ef_test(soak     ef_sim ef_core)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/server/server.cmake OPTIONAL)  # the ground station (issue 6)
+include(${CMAKE_CURRENT_SOURCE_DIR}/io/io.cmake)  # MCAP logs read by @mcap/core (docs/mcap.md)
 
 # The Python module (cli.md, "Python"), with Debian's pytest, against the command line.
 if(EVENTFLEET_PYTHON)

@@ -1,4 +1,5 @@
-// `eventfleet run [SCENARIO] [--json] [--out DIR] [--policy paper|lloyd|static]` (cli.md): the main job.
+// `eventfleet run [SCENARIO] [--json] [--out DIR] [--policy paper|lloyd|static] [--mcap FILE]` (cli.md,
+// docs/mcap.md): the main job.
 // The whole architecture serves the scenario's events with the full fleet simulation; without SCENARIO
 // it runs the built-in reproduction of the paper's Fig. 8 (scenarios/paper-fig8.yaml, embedded at build time).
 #include <cmath>
@@ -20,6 +21,17 @@
 
 namespace ef::app {
 
+namespace {
+
+io::mcap::Compression compression_from_name(const std::string& name) {
+  if (name == "lz4") return io::mcap::Compression::lz4;
+  if (name == "none") return io::mcap::Compression::none;
+  if (name == "zstd") return io::mcap::Compression::zstd;
+  throw InputError(fmt::format("--mcap-compression: '{}' is not one of zstd, lz4, none", name));
+}
+
+}  // namespace
+
 void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet) {
   const bool builtin = args.scenario.empty();
   const Scenario scenario =
@@ -37,6 +49,8 @@ void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet) {
   request.queue = args.queue;
   request.duration = args.duration;
   request.out = out_dir;
+  request.mcap = args.mcap;
+  request.mcap_compression = compression_from_name(args.mcap_compression);
   request.progress = args.quiet ? nullptr : &std::cerr;
   request.fleet = fleet;
   const commands::RunOutcome outcome = commands::run_mission(scenario, request);
@@ -71,6 +85,11 @@ void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet) {
       std::cout << fmt::format("  wrote summary.json, trajectory.csv, events.csv, fig8.png/.svg, {} snapshots and "
                                "waiting_time_histogram.png/.svg to {}\n",
                                outcome.snapshots, out_dir.string());
+    if (!args.mcap.empty())
+      std::cout << fmt::format("  wrote {} messages ({:.2f} MB, {} chunks) to {} in {:.2f} s\n", outcome.mcap_messages,
+                               static_cast<double>(outcome.mcap_bytes) / 1e6,
+                               args.mcap_compression == "none" ? "uncompressed" : args.mcap_compression, args.mcap,
+                               outcome.mcap_seconds);
   }
 }
 
@@ -85,6 +104,11 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
       ->check(CLI::IsMember({"hold", "wait"}));
   sub->add_option("--duration", args->duration, "simulated seconds (overrides the scenario's duration)");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+  sub->add_option("--mcap", args->mcap,
+                  "write every pose, goal, event, assignment and the regions to an MCAP file (zstd chunks; docs/mcap.md)")
+      ->type_name("FILE");
+  sub->add_option("--mcap-compression", args->mcap_compression, "the MCAP file's chunk compression (default zstd)")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
 }
 
 void add_run_command(CLI::App& root, int& exit_code) {

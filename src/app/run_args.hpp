@@ -19,9 +19,11 @@ struct RunArgs {
   std::string queue = "wait";
   std::optional<double> duration;
   bool quiet = false;
+  std::string mcap;  // --mcap FILE (docs/mcap.md)
+  std::string mcap_compression = "zstd";
 };
 
-// --json, --out, --policy, --queue, --duration, --quiet.
+// --json, --out, --policy, --queue, --duration, --quiet, --mcap, --mcap-compression.
 void add_run_options(CLI::App* sub, RunArgs& args);
 // Flies the mission (`fleet`: null for the in-process fleet) and prints it as `run` does.
 void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet);

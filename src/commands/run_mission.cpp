@@ -1,15 +1,19 @@
 // `eventfleet run` (cli.md) without its printing: the mission to its end, with the Fig. 8 snapshots,
 // and the document; --out's files (summary.json, trajectory.csv, events.csv, the snapshots, fig8 and the
-// waiting-time histogram). See run_mission.hpp.
+// waiting-time histogram); --mcap's log. See run_mission.hpp.
 #include "commands/run_mission.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
+#include <system_error>
 
 #include <fmt/format.h>
 
+#include "commands/mcap_log.hpp"
 #include "core/error.hpp"
 #include "io/mission_figure.hpp"
 #include "sim/run_document.hpp"
@@ -28,9 +32,13 @@ io::SnapshotUav::Status snapshot_status(sim::VehicleStatus s) {
   return io::SnapshotUav::Status::free;
 }
 
+// An MCAP failure as the command line names it.
+[[noreturn]] void mcap_failed(const io::mcap::McapError& e) { throw io::mcap::McapError(fmt::format("--mcap: {}", e.what())); }
+
 }  // namespace
 
 RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
+  constexpr int kMcapSteps = 5;  // records per 0.1 s step (50 Hz)
   if (request.duration && !(*request.duration > 0.0 && std::isfinite(*request.duration)))
     throw InputError(fmt::format("--duration: {} is not a positive number of seconds", *request.duration));
   sim::MissionOptions options;
@@ -45,6 +53,29 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   options.duration = request.duration;
   sim::Mission mission(scenario, options, request.fleet ? request.fleet(scenario) : nullptr);
   const int dims = scenario.domain.dims;
+
+  // The MCAP log, opened before the mission flies so that a bad path fails at once. It records at
+  // 50 Hz: the 0.1 s steps below are flown as five of 0.02 s, the same physics steps (advance() runs
+  // whole 1 ms steps and stops at the mission's end either way), so the results do not change.
+  std::optional<McapLog> log;
+  auto record = [&] {
+    try {
+      log->record(mission);
+    } catch (const io::mcap::McapError& e) {
+      mcap_failed(e);
+    }
+  };
+  if (!request.mcap.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(request.mcap, ec))
+      throw io::mcap::McapError(fmt::format("--mcap: '{}' is a directory", request.mcap.string()));
+    try {
+      log.emplace(request.mcap, mission, request.mcap_compression);
+    } catch (const io::mcap::McapError& e) {
+      mcap_failed(e);
+    }
+    record();
+  }
 
   // The Fig. 8 snapshots: one whenever the fleet's assignment changes (a dispatch, an arrival, a
   // re-coverage) and one when the free UAVs have settled on their targets; at most kMaxSnapshots.
@@ -93,7 +124,15 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
         }
       }
     }
-    mission.advance(0.1);
+    if (log) {
+      static_assert(kMcapSteps * McapLog::kPosePeriod > 0.0999 && kMcapSteps * McapLog::kPosePeriod < 0.1001);
+      for (int k = 0; k < kMcapSteps && !mission.finished(); ++k) {
+        mission.advance(McapLog::kPosePeriod);
+        record();
+      }
+    } else {
+      mission.advance(0.1);
+    }
     const auto now = std::chrono::steady_clock::now();
     if (request.progress && std::chrono::duration<double>(now - last_progress).count() >= 2.0) {
       const auto m = mission.metrics();
@@ -106,6 +145,13 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   }
   if (progress_shown) *request.progress << "\n";
   if (figures && snapshots.size() < kMaxSnapshots) take_snapshot(fmt::format("t = {:.1f} s, end", mission.time()));
+  if (log) {
+    try {
+      log->close();
+    } catch (const io::mcap::McapError& e) {
+      mcap_failed(e);
+    }
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   RunOutcome outcome;
@@ -117,6 +163,11 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   outcome.simulated = mission.time();
   outcome.wall = wall;
   outcome.snapshots = snapshots.size();
+  if (log) {
+    outcome.mcap_messages = log->messages();
+    outcome.mcap_bytes = log->bytes();
+    outcome.mcap_seconds = log->seconds();
+  }
   const auto& events = outcome.events;
   const std::string text = outcome.document.dump(2) + "\n";
 
