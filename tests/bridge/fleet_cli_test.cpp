@@ -80,6 +80,19 @@ TEST(FleetCli, AMissionAmongWallsIsTheSameOverDds) {
   EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
 
+TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
+  // A link lost for 20 s and one for good, a dead rotor, a UAV that lands: commands over the wire.
+  const std::string sc = kSource + "/tests/scenarios/faults/node-fleet-failures.yaml";
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet");
+  ASSERT_EQ(fleet.status, 0) << fleet.err;
+  const auto a = nlohmann::json::parse(run.out);
+  EXPECT_GE(a["summary"]["supervisor"]["landings"].get<int>(), 1) << a["summary"];
+  EXPECT_GE(a["summary"]["supervisor"]["cuts"].get<int>(), 1) << a["summary"];
+  EXPECT_EQ(without_timings(a).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+}
+
 TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   const std::string domain = std::to_string(100 + (::getpid() + 50) % 100);
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);

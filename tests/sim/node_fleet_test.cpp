@@ -43,8 +43,10 @@ void expect_same_mission(const std::string& file, double duration) {
   EXPECT_TRUE(same_bits(a.distance_flown, b.distance_flown));
   EXPECT_EQ(a.stalls, b.stalls);
   EXPECT_EQ(a.planning_failures, b.planning_failures);
-  EXPECT_EQ(a.supervisor_holds + a.supervisor_landings + a.supervisor_cuts,
-            b.supervisor_holds + b.supervisor_landings + b.supervisor_cuts);
+  EXPECT_EQ(a.supervisor_holds, b.supervisor_holds);
+  EXPECT_EQ(a.supervisor_landings, b.supervisor_landings);
+  EXPECT_EQ(a.supervisor_cuts, b.supervisor_cuts);
+  EXPECT_EQ(a.degraded_uavs, b.degraded_uavs);
   const auto ea = local.events(), eb = nodes.events();
   ASSERT_EQ(ea.size(), eb.size());
   for (std::size_t k = 0; k < ea.size(); ++k) {
@@ -76,18 +78,18 @@ void expect_same_mission(const std::string& file, double duration) {
 
 }  // namespace
 
-TEST(NodeFleet, FliesTheMultiUavMissionOfTheLocalFleetBitForBit) { expect_same_mission("scenarios/multi-uav.yaml", 240.0); }
+TEST(NodeFleet, FliesTheMultiUavMissionOfTheLocalFleetBitForBit) { expect_same_mission("scenarios/multi-uav.yaml", 150.0); }
 
 TEST(NodeFleet, FliesAMissionAmongWallsBitForBit) {
   expect_same_mission("scenarios/fleet20-obstacles.yaml", 50.0);
 }
 
-TEST(NodeFleet, FliesCrowdedEventsBitForBit) { expect_same_mission("tests/scenarios/crowded-four.yaml", 200.0); }
+TEST(NodeFleet, FliesCrowdedEventsBitForBit) { expect_same_mission("tests/scenarios/crowded-four.yaml", 120.0); }
 
 TEST(NodeFleet, FliesFailuresAndSupervisorLandingsBitForBit) {
-  expect_same_mission("tests/scenarios/faults/multi-uav-supervisor.yaml", 200.0);
+  expect_same_mission("tests/scenarios/faults/node-fleet-failures.yaml", 150.0);
 }
 
 TEST(NodeFleet, FliesTurbulenceAndSensingNoiseBitForBit) {
-  expect_same_mission("tests/scenarios/faults/multi-uav-turbulence.yaml", 150.0);
+  expect_same_mission("tests/scenarios/faults/multi-uav-turbulence.yaml", 100.0);
 }

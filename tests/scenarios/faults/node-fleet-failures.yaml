@@ -1,0 +1,45 @@
+# Every kind of failure within 150 s (a link lost for 20 s, a link lost for good, a dead rotor, a UAV that
+# lands), at ten times multi-uav-supervisor's event rates: the distributed fleet's logic must fly it as the
+# in-process fleet does (tests/sim/node_fleet_test.cpp).
+version: 1
+name: node-fleet-failures
+seed: 3
+domain:
+  bounds: [[0, 20], [0, 20]]
+  cells: [100, 100]
+  altitude: 1.0
+demand:
+  - {uavs: 1, rate: 0.02, density: uniform}
+  - uavs: 2
+    rate: 0.06
+    density:
+      gaussians:
+        - {mean: [5, 14], sigma: [3, 3], weight: 1.0}
+        - {mean: [15, 6], sigma: [3, 3], weight: 1.0}
+  - uavs: 3
+    rate: 0.04
+    density:
+      gaussians:
+        - {mean: [14, 15], sigma: [3, 3], weight: 1.0}
+fleet:
+  vehicles:
+    - {id: uav1, start: [1, 1]}
+    - {id: uav2, start: [2, 1]}
+    - {id: uav3, start: [3, 1]}
+    - {id: uav4, start: [4, 1]}
+    - {id: uav5, start: [5, 1]}
+    - {id: uav6, start: [1, 2]}
+    - {id: uav7, start: [2, 2]}
+    - {id: uav8, start: [3, 2]}
+vehicle:
+  separation: 0.5
+  max_speed: 1.0
+service_time: 5.0
+events:
+  poisson: {until: 140}
+duration: 150
+failures:
+  - {vehicle: uav2, time: 20, kind: link, duration: 20}
+  - {vehicle: uav4, time: 40, kind: link}
+  - {vehicle: uav6, time: 60, kind: rotor, rotor: 1, efficiency: 0}
+  - {vehicle: uav3, time: 80}
