@@ -8,6 +8,6 @@ find_package(rosidl_default_generators REQUIRED)
 find_package(geometry_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   msg/VehicleCommand.msg msg/Tick.msg msg/FlightState.msg msg/Setpoint.msg msg/Neighbour.msg
-  msg/GoalOutcome.msg msg/VehicleStatus.msg msg/Report.msg
+  msg/GoalOutcome.msg msg/VehicleStatus.msg msg/Report.msg msg/Heartbeat.msg
   DEPENDENCIES geometry_msgs)
 ament_package()

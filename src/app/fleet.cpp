@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iostream>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -71,6 +72,9 @@ struct Children {
         kill(pids[k], SIGKILL);
         waitpid(pids[k], &status, 0);
         failed.push_back(names[k] + " (did not end)");
+      } else if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGKILL || WTERMSIG(status) == SIGTERM)) {
+        // Killed from outside: the mission went on without it (and with its successor, if one joined).
+        std::cerr << "fleet: the process of " << names[k] << " was killed\n";
       } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         failed.push_back(names[k]);
       }
@@ -85,8 +89,9 @@ void fly_fleet(const RunArgs& args, bool spawn) {
   const Scenario scenario = load_scenario(args.scenario);
   keep_to_this_host();
   const std::uint32_t domain = bridge::ros_domain_id();
+  // The fleet's session (its DDS partition): EVENTFLEET_SESSION, or a new one for `fleet`, none for `ground`.
   std::string session = spawn ? new_session() : std::string();
-  if (const char* s = std::getenv("EVENTFLEET_SESSION"); !spawn && s) session = s;
+  if (const char* s = std::getenv("EVENTFLEET_SESSION"); s && *s) session = s;
   Children children;
   std::vector<std::string> names;
   if (spawn) {

@@ -40,6 +40,10 @@ dds_qos_t* make_qos(QosProfile profile, const std::string& partition) {
       dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 5);
       break;
+    case QosProfile::heartbeat:
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+      break;
     case QosProfile::lock_step:
       dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
       dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);

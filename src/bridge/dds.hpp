@@ -24,6 +24,9 @@ enum class QosProfile : std::uint8_t {
   ros_default,  // reliable, volatile, keep-last 10
   sensor_data,  // best effort, volatile, keep-last 5
   lock_step,    // reliable, volatile, keep-all: the lock-step messages, none of which may be lost
+  // best effort, volatile, keep-all: heartbeats. One keyless topic for the whole fleet is one instance, so
+  // keep-last n would keep the last n of all the UAVs' together and drop the others'.
+  heartbeat,
 };
 
 class Participant {

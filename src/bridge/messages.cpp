@@ -30,7 +30,7 @@ eventfleet_msgs_msg_dds__VehicleCommand_ command_msg(const sim::VehicleCommand& 
 }
 
 sim::VehicleCommand command_of(const eventfleet_msgs_msg_dds__VehicleCommand_& m, std::size_t fleet_size) {
-  if (m.vehicle >= fleet_size || m.kind > 4 || m.goal_kind > 2)
+  if (m.vehicle >= fleet_size || m.kind > 5 || m.goal_kind > 2)
     throw BridgeError("a vehicle command names no vehicle of the fleet, or no kind");
   sim::VehicleCommand c;
   c.kind = static_cast<sim::VehicleCommand::Kind>(m.kind);
@@ -88,12 +88,25 @@ std::vector<Vec3> points_of(const Seq& seq) {
 
 }  // namespace
 
-TickOut::TickOut(std::uint64_t period, double time, const std::vector<sim::VehicleCommand>& cs) {
+TickOut::TickOut(std::uint64_t period, std::uint32_t revision, double time, const std::vector<sim::VehicleCommand>& cs,
+                 const std::vector<std::uint8_t>& take_part) {
   for (const auto& c : cs) commands.push_back(command_msg(c));
+  for (std::size_t v = 0; v < take_part.size(); ++v)
+    if (take_part[v]) members.push_back(static_cast<std::uint32_t>(v));
   msg.period = period;
+  msg.revision = revision;
   msg.time = time;
   point_to(msg.commands, commands);
+  point_to(msg.members, members);
 }
+
+bool is_member(const TickMsg& msg, std::size_t vehicle) {
+  for (std::uint32_t k = 0; k < msg.members._length; ++k)
+    if (msg.members._buffer[k] == vehicle) return true;
+  return false;
+}
+
+std::size_t member_count(const TickMsg& msg) { return msg.members._length; }
 
 std::vector<sim::VehicleCommand> commands_of(const TickMsg& msg, int vehicle, std::size_t fleet_size) {
   std::vector<sim::VehicleCommand> out;

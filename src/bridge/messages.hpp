@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bridge/bridge_error.hpp"
+#include "eventfleet_msgs/msg/Heartbeat.h"
 #include "eventfleet_msgs/msg/Neighbour.h"
 #include "eventfleet_msgs/msg/Report.h"
 #include "eventfleet_msgs/msg/Tick.h"
@@ -23,12 +24,21 @@ using ReportMsg = eventfleet_msgs_msg_dds__Report_;
 using PoseStampedMsg = geometry_msgs_msg_dds__PoseStamped_;
 using ClockMsg = rosgraph_msgs_msg_dds__Clock_;
 
+using HeartbeatMsg = eventfleet_msgs_msg_dds__Heartbeat_;
+
 // A Tick to write.
 struct TickOut {
   TickMsg msg{};
   std::vector<eventfleet_msgs_msg_dds__VehicleCommand_> commands;
-  TickOut(std::uint64_t period, double time, const std::vector<sim::VehicleCommand>& commands);
+  std::vector<std::uint32_t> members;
+  TickOut(std::uint64_t period, std::uint32_t revision, double time, const std::vector<sim::VehicleCommand>& commands,
+          const std::vector<std::uint8_t>& members);
+  TickOut(const TickOut&) = delete;
 };
+// Whether `vehicle` takes part in a Tick's period.
+bool is_member(const TickMsg& msg, std::size_t vehicle);
+// How many take part.
+std::size_t member_count(const TickMsg& msg);
 // The commands of a Tick read, for one vehicle (or all: vehicle < 0). A malformed command throws.
 std::vector<sim::VehicleCommand> commands_of(const TickMsg& msg, int vehicle, std::size_t fleet_size);
 

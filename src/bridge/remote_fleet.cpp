@@ -2,6 +2,7 @@
 #include "bridge/remote_fleet.hpp"
 
 #include <chrono>
+#include <iostream>
 
 #include <fmt/format.h>
 
@@ -10,6 +11,24 @@
 
 namespace ef::bridge {
 
+namespace {
+using SteadyClock = std::chrono::steady_clock;
+
+// A UAV the ground cannot reach, to the Group System's side: down, as if its watchdog had landed it, where
+// it was last seen, its link down until a new process joins for it.
+sim::VehicleStatusReport unreachable(sim::VehicleStatusReport s) {
+  s.airborne = false;
+  s.landing_or_landed = true;
+  s.link_up = false;
+  s.verdict = control::SupervisorVerdict::landing;
+  s.state.velocity = Vec3::Zero();
+  s.has_goal = false;
+  s.path.clear();
+  s.distance_to_goal = 0.0;
+  return s;
+}
+}  // namespace
+
 RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::string& session)
     : sim::MirroredFleet(sim::vehicle_ids(sc), sim::vehicle_starts(sc), sim::kStepsPerControlPeriod),
       participant_(domain),
@@ -17,7 +36,14 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
             session_partition(session)),
       clock_(participant_, &rosgraph_msgs_msg_dds__Clock__desc, kClockTopic, QosProfile::ros_default),
       reports_(participant_, &eventfleet_msgs_msg_dds__Report__desc, kReportTopic, QosProfile::lock_step,
-               session_partition(session)) {
+               session_partition(session)),
+      heartbeats_(participant_, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, QosProfile::heartbeat,
+                  session_partition(session)),
+      heartbeat_(heartbeat_period()),
+      members_(size(), 1),
+      rejoined_(size(), 0),
+      heard_(size(), SteadyClock::now()),
+      beating_(size(), 0) {
   // Each UAV process reports once (period 0) when it hears the ground and every other UAV: its status
   // before the first period.
   const auto joined = collect(0, kJoinTimeout);
@@ -26,43 +52,120 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
 
 RemoteFleet::~RemoteFleet() {
   try {
-    const TickOut end(kEndPeriod, 0.0, {});
+    const TickOut end(kEndPeriod, 0, 0.0, {}, members_);
     tick_.write(end.msg);
   } catch (...) {
     // The UAV processes time out by themselves.
   }
 }
 
+void RemoteFleet::take_heartbeats() {
+  const auto now = SteadyClock::now();
+  heartbeats_.take([&](const HeartbeatMsg& msg) {
+    if (msg.vehicle >= heard_.size()) return;
+    heard_[msg.vehicle] = now;
+    beating_[msg.vehicle] = 1;
+  });
+}
+
+void RemoteFleet::lose(std::size_t v, double t) {
+  members_[v] = 0;
+  ++unreachable_count_;
+  std::cerr << fmt::format("fleet: {} is unreachable at t = {:.2f} s (no heartbeat for {} periods); its work is handed on\n",
+                           id(v), t, kMissedHeartbeats);
+}
+
 std::vector<sim::PeriodAccount> RemoteFleet::collect(std::uint64_t period, std::chrono::seconds timeout) {
   std::vector<std::optional<sim::PeriodAccount>> got(size());
-  std::size_t missing = size();
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (missing > 0) {
-    const auto now = std::chrono::steady_clock::now();
+  const auto deadline = SteadyClock::now() + timeout;
+  const auto missing = [&] {
+    std::size_t n = 0;
+    for (std::size_t v = 0; v < got.size(); ++v) n += members_[v] && !got[v];
+    return n;
+  };
+  while (missing() > 0) {
+    const auto now = SteadyClock::now();
     if (now >= deadline) {
       std::string names;
       for (std::size_t v = 0; v < got.size(); ++v)
-        if (!got[v]) names += (names.empty() ? "" : ", ") + id(v);
+        if (members_[v] && !got[v]) names += (names.empty() ? "" : ", ") + id(v);
       throw BridgeError(period == 0 ? fmt::format("no UAV process joined for {} within {} s", names, timeout.count())
                                     : fmt::format("no report of period {} from {} within {} s", period, names, timeout.count()));
     }
-    reports_.wait(deadline - now);
+    reports_.wait(std::min<SteadyClock::duration>(deadline - now, heartbeat_));
     reports_.take([&](const ReportMsg& msg) {
-      // Late or duplicated reports (another period's) are ignored; so is a vehicle of another fleet.
-      if (msg.period != period || msg.vehicle >= got.size() || got[msg.vehicle]) return;
-      got[msg.vehicle] = account_of(msg);
-      --missing;
+      if (msg.vehicle >= got.size()) return;  // not a vehicle of this fleet
+      const std::size_t v = msg.vehicle;
+      // A new process for a vehicle out of the lock-step (its hello, period 0): it joins again.
+      if (msg.period == 0 && period > 0 && !members_[v] && !rejoined_[v]) {
+        rejoined_[v] = 1;
+        ++rejoin_count_;
+        std::cerr << fmt::format("fleet: {} joined again; in service once it is clear to take off\n", id(v));
+        return;
+      }
+      // Late or duplicated reports (another period's, or a member's second) are ignored.
+      if (msg.period != period || !members_[v] || got[v]) return;
+      got[v] = account_of(msg);
     });
+    if (period == 0) continue;  // joining: every vehicle is waited for
+    take_heartbeats();
+    // A member whose report is due and whose heartbeats stopped: the period again, without it.
+    bool lost = false;
+    for (std::size_t v = 0; v < got.size(); ++v)
+      if (members_[v] && !got[v] && beating_[v] && SteadyClock::now() - heard_[v] > kMissedHeartbeats * heartbeat_) {
+        lose(v, now_time_);
+        lost = true;
+      }
+    if (lost) {
+      ++revision_;
+      const TickOut again(period, revision_, now_time_, commands_, members_);
+      tick_.write(again.msg);
+    }
   }
-  std::vector<sim::PeriodAccount> out;
-  out.reserve(got.size());
-  for (auto& a : got) out.push_back(std::move(*a));
+  std::vector<sim::PeriodAccount> out(got.size());
+  for (std::size_t v = 0; v < got.size(); ++v) {
+    if (got[v]) {
+      out[v] = std::move(*got[v]);
+      continue;
+    }
+    // Out of the lock-step: down where it was last seen; with a new process waiting, its link is up.
+    out[v].status = unreachable(mirror(v));
+    out[v].status.link_up = rejoined_[v] != 0;
+  }
   return out;
+}
+
+void RemoteFleet::restart(std::size_t v, double altitude_z) {
+  if (!rejoined_[v]) {
+    MirroredFleet::restart(v, altitude_z);
+    return;
+  }
+  // The new process's vehicle is put hovering where the one before it was last seen, and takes part from
+  // the next period on.
+  rejoined_[v] = 0;
+  members_[v] = 1;
+  beating_[v] = 0;  // judged again from its first heartbeat
+  Vec3 p = mirror(v).state.position;
+  p.z() = altitude_z;
+  Goal at;
+  at.vehicle = static_cast<int>(v);
+  at.position = p;
+  queue(sim::VehicleCommand{sim::VehicleCommand::Kind::place, static_cast<int>(v), at, altitude_z, 0, true});
+  auto s = mirror(v);  // until its first report: hovering there
+  s.airborne = true;
+  s.landing_or_landed = false;
+  s.link_up = true;
+  s.verdict = control::SupervisorVerdict::nominal;
+  s.state.position = p;
+  set_mirror(v, s);
 }
 
 std::vector<sim::PeriodAccount> RemoteFleet::exchange(double t, const std::vector<sim::VehicleCommand>& commands) {
   ++period_;
-  const TickOut tick(period_, t, commands);
+  revision_ = 0;
+  now_time_ = t;
+  commands_ = commands;
+  const TickOut tick(period_, revision_, t, commands, members_);
   tick_.write(tick.msg);
   ClockMsg clock{};
   clock.clock = ros_time(t);

@@ -2,6 +2,12 @@
 // every UAV process to join, then, once a control period, publishes the Tick with the commands and the
 // simulated time (and rt/clock), and collects every UAV's Report. Lock-step: the periods follow the
 // simulated clock, not the wall clock, so a run is deterministic per seed and flies the mission of `run`.
+//
+// A UAV whose heartbeats stop for 3 periods (once they have started) while its report is due is unreachable: the period is issued
+// again without it (a Tick of a higher revision), and to the Group System's side it is a vehicle its
+// watchdog landed (its work is handed on, it gets none). A UAV process that joins again later (a restart)
+// is in service again once the mission restarts it: it is put hovering where the one before it was last
+// seen, and flies on as a free UAV.
 #pragma once
 
 #include <memory>
@@ -21,17 +27,34 @@ class RemoteFleet final : public sim::MirroredFleet {
   // Tells the UAV processes that the mission is over.
   ~RemoteFleet() override;
 
+  void restart(std::size_t v, double altitude_z) override;
+  // How often UAVs became unreachable, and joined again.
+  int unreachable_count() const { return unreachable_count_; }
+  int rejoin_count() const { return rejoin_count_; }
+
  protected:
   std::vector<sim::PeriodAccount> exchange(double t, const std::vector<sim::VehicleCommand>& commands) override;
 
  private:
   // Every vehicle's Report of `period` (the joining reports: period 0), in vehicle order.
   std::vector<sim::PeriodAccount> collect(std::uint64_t period, std::chrono::seconds timeout);
+  void take_heartbeats();
+  void lose(std::size_t v, double t);
   Participant participant_;
   Writer<TickMsg> tick_;
   Writer<ClockMsg> clock_;
   Reader<ReportMsg> reports_;
+  Reader<HeartbeatMsg> heartbeats_;
   std::uint64_t period_ = 0;
+  std::uint32_t revision_ = 0;             // of the current period's Tick
+  double now_time_ = 0.0;                  // the current period's start
+  std::vector<sim::VehicleCommand> commands_;  // the current period's
+  std::chrono::nanoseconds heartbeat_;
+  std::vector<std::uint8_t> members_;   // per vehicle: takes part in the lock-step
+  std::vector<std::uint8_t> rejoined_;  // per vehicle: a new process joined, not yet put back in service
+  std::vector<std::chrono::steady_clock::time_point> heard_;  // per vehicle: its last heartbeat
+  std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: kPeriodTimeout rules)
+  int unreachable_count_ = 0, rejoin_count_ = 0;
 };
 
 }  // namespace ef::bridge

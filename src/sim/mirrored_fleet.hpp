@@ -50,6 +50,8 @@ class MirroredFleet : public FleetLink {
   int steps_per_period() const { return steps_per_period_; }
   // What a UAV reports before the first period.
   void set_mirror(std::size_t v, VehicleStatusReport status) { mirror_.at(v) = std::move(status); }
+  const VehicleStatusReport& mirror(std::size_t v) const { return mirror_.at(v); }
+  void queue(const VehicleCommand& command) { queued_.push_back(command); }
 
  private:
   std::vector<std::string> ids_;

@@ -13,8 +13,8 @@ namespace ef::sim {
 VehicleNode::VehicleNode(const Scenario& sc, std::size_t vehicle, std::shared_ptr<const FreeSpace> space,
                          const avoidance::AvoidanceConfig& avoidance)
     : vehicle_(vehicle),
-      uav_(static_cast<int>(vehicle), sc.vehicles.at(vehicle).id, fleet_individual_config(sc, space),
-           to_flight(sc, sc.vehicles.at(vehicle).start)),
+      config_(fleet_individual_config(sc, space)),
+      uav_(static_cast<int>(vehicle), sc.vehicles.at(vehicle).id, config_, to_flight(sc, sc.vehicles.at(vehicle).start)),
       planner_(sc.grid, flight_frame(sc.domain), space),
       space_(std::move(space)),
       avoidance_(avoidance) {}
@@ -38,6 +38,10 @@ void VehicleNode::apply(const VehicleCommand& c) {
     case VehicleCommand::Kind::restart: uav_.restart(c.value); break;
     case VehicleCommand::Kind::link: uav_.set_link(c.up); break;
     case VehicleCommand::Kind::rotor: uav_.set_rotor_efficiency(c.rotor, c.value); break;
+    case VehicleCommand::Kind::place:
+      uav_ = individual::IndividualSystem(static_cast<int>(vehicle_), uav_.id(), config_, c.goal.position);
+      last_command_.reset();
+      break;
   }
 }
 

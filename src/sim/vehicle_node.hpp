@@ -24,7 +24,9 @@ namespace ef::sim {
 
 // One command of the Group System's side to one UAV (FleetLink's commands as a value).
 struct VehicleCommand {
-  enum class Kind : std::uint8_t { goal, land, restart, link, rotor };
+  // place: a restarted UAV process's vehicle, put hovering where the one before it was (goal.position):
+  // its take-off back into service (bridge/remote_fleet.hpp).
+  enum class Kind : std::uint8_t { goal, land, restart, link, rotor, place };
   Kind kind = Kind::goal;
   int vehicle = -1;
   Goal goal;           // Kind::goal
@@ -75,6 +77,7 @@ class VehicleNode {
 
  private:
   std::size_t vehicle_;
+  individual::IndividualConfig config_;
   individual::IndividualSystem uav_;
   planning::GridFlightPlanner planner_;
   std::shared_ptr<const FreeSpace> space_;

@@ -31,7 +31,12 @@ namespace {
 
 const std::string kSource = EVENTFLEET_SOURCE_DIR;
 
-std::string domain_env() { return "ROS_DOMAIN_ID=" + std::to_string(100 + ::getpid() % 100) + " "; }
+// The tests that compare a fleet with `run` give the UAVs 6 s (3 heartbeats of 2 s) before one counts as
+// unreachable, so that a loaded machine (a parallel build, the sanitized suite) cannot take a live UAV out
+// and change the mission.
+std::string domain_env() {
+  return "ROS_DOMAIN_ID=" + std::to_string(100 + ::getpid() % 100) + " EVENTFLEET_HEARTBEAT_PERIOD=2 ";
+}
 
 // The document without the keys that time the run (they differ from run to run of the same mission).
 nlohmann::json without_timings(nlohmann::json j) {
@@ -96,6 +101,7 @@ TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
 TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   const std::string domain = std::to_string(100 + (::getpid() + 50) % 100);
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  ::setenv("EVENTFLEET_HEARTBEAT_PERIOD", "2", 1);
   // The same host-only configuration the fleet's processes take (app/fleet.cpp).
   ::setenv("CYCLONEDDS_URI",
            "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
@@ -136,6 +142,63 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   EXPECT_GT(seen, 1000);
   EXPECT_EQ(bad, 0);
   EXPECT_GT(last, 20.0);
+}
+
+TEST(FleetCli, AKilledUavProcessLosesNoEventAndARestartedOneFliesAgain) {
+  const std::string session = "kill_" + std::to_string(::getpid());
+  const std::string env = "ROS_DOMAIN_ID=" + std::to_string(100 + (::getpid() + 25) % 100) +
+                          " EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=0.1 ";
+  const std::string sc = kSource + "/tests/scenarios/multi-uav-busy.yaml";
+  const fs::path dir = fs::temp_directory_path() / ("eventfleet-kill-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  test::Result fleet;
+  std::thread mission([&] {
+    fleet = test::run_command(env + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --out " + dir.string());
+  });
+  // ([-] keeps the shell that runs pgrep from matching its own command line.)
+  const std::string which = "pgrep -f -- '[-]-id uav3 --session " + session + "$'";
+  test::Result pid;
+  for (int k = 0; k < 200 && pid.status != 0; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    pid = test::run_command(which);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // well into the mission
+  ASSERT_EQ(pid.status, 0) << "no process of uav3 to kill";
+  EXPECT_EQ(test::run_command("kill -9 " + pid.out).status, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto again = test::run_command(env + EVENTFLEET_BINARY + " uav " + sc + " --id uav3 --session " + session);
+  mission.join();
+  ASSERT_EQ(fleet.status, 0) << fleet.err;
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(fleet.err.find("uav3 is unreachable"), std::string::npos) << fleet.err;
+  EXPECT_NE(fleet.err.find("uav3 joined again"), std::string::npos) << fleet.err;
+  const auto doc = nlohmann::json::parse(fleet.out);
+  const auto& summary = doc["summary"];
+  // No event lost: every one served (the stream gives the fleet time enough, as `run` serves them all).
+  EXPECT_GE(summary["generated"].get<int>(), 5);
+  EXPECT_EQ(summary["served"].get<int>(), summary["generated"].get<int>()) << summary;
+  EXPECT_GE(summary["supervisor"]["landings"].get<int>(), 1) << summary;  // the lost UAV, to the Group System
+  // uav3 in trajectory.csv: still for a while (out of reach: where it was last seen), then flying again.
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  double t = 0, x = 0, y = 0, z = 0, last_x = -1, last_y = -1, still_since = -1, longest_still = 0, moved_after = 0;
+  char id[64];
+  while (std::getline(csv, line)) {
+    if (std::sscanf(line.c_str(), "%lf,%63[^,],%lf,%lf,%lf", &t, id, &x, &y, &z) != 5 || std::string(id) != "uav3") continue;
+    const bool still = x == last_x && y == last_y;
+    if (still && still_since < 0) still_since = t;
+    if (!still) {
+      if (still_since >= 0) longest_still = std::max(longest_still, t - still_since);
+      if (longest_still > 1.0) moved_after += std::hypot(x - last_x, y - last_y);
+      still_since = -1;
+    }
+    last_x = x;
+    last_y = y;
+  }
+  EXPECT_GT(longest_still, 1.0);
+  EXPECT_GT(moved_after, 0.5);
+  fs::remove_all(dir);
 }
 
 TEST(FleetCli, BadInputIsRefusedWithExitCode2) {

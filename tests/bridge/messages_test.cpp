@@ -25,7 +25,7 @@ TEST(BridgeMessages, ATickCarriesEveryKindOfCommandUnchanged) {
   commands.push_back({sim::VehicleCommand::Kind::restart, 2, Goal{}, 1.2345678901234567, 0, true});
   commands.push_back({sim::VehicleCommand::Kind::link, 0, Goal{}, 0.0, 0, false});
   commands.push_back({sim::VehicleCommand::Kind::rotor, 2, Goal{}, 0.625, 3, true});
-  const bridge::TickOut tick(42, 0.01 * 17, commands);
+  const bridge::TickOut tick(42, 1, 0.01 * 17, commands, {1, 0, 1});
   const auto mine = bridge::commands_of(tick.msg, 2, 3);
   ASSERT_EQ(mine.size(), 3u);
   EXPECT_EQ(mine[0].kind, sim::VehicleCommand::Kind::goal);
@@ -38,6 +38,11 @@ TEST(BridgeMessages, ATickCarriesEveryKindOfCommandUnchanged) {
   EXPECT_EQ(mine[2].rotor, 3);
   EXPECT_EQ(bridge::commands_of(tick.msg, -1, 3).size(), 5u);
   EXPECT_FALSE(bridge::commands_of(tick.msg, 0, 3)[0].up);
+  EXPECT_EQ(tick.msg.revision, 1u);
+  EXPECT_TRUE(bridge::is_member(tick.msg, 0));
+  EXPECT_FALSE(bridge::is_member(tick.msg, 1));
+  EXPECT_TRUE(bridge::is_member(tick.msg, 2));
+  EXPECT_EQ(bridge::member_count(tick.msg), 2u);
 }
 
 TEST(BridgeMessages, AReportCarriesAPeriodsAccountUnchanged) {
@@ -114,20 +119,20 @@ TEST(BridgeMessages, ANeighbourMessageCarriesWhatTheAvoidanceReads) {
 TEST(BridgeMessages, MalformedMessagesAreRefused) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   {
-    const bridge::TickOut tick(1, 0.0, {{sim::VehicleCommand::Kind::land, 5, Goal{}, 0.0, 0, true}});
+    const bridge::TickOut tick(1, 0, 0.0, {{sim::VehicleCommand::Kind::land, 5, Goal{}, 0.0, 0, true}}, {1, 1, 1});
     EXPECT_THROW(bridge::commands_of(tick.msg, -1, 3), bridge::BridgeError);  // no vehicle 5 of 3
   }
   {
-    const bridge::TickOut tick(1, 0.0, {{sim::VehicleCommand::Kind::rotor, 0, Goal{}, 0.5, 7, true}});
+    const bridge::TickOut tick(1, 0, 0.0, {{sim::VehicleCommand::Kind::rotor, 0, Goal{}, 0.5, 7, true}}, {1, 1, 1});
     EXPECT_THROW(bridge::commands_of(tick.msg, -1, 3), bridge::BridgeError);  // no rotor 7
   }
   {
     Goal g{0, Vec3(nan, 1.0, 1.0), Goal::Kind::coverage, -1, std::nullopt};
-    const bridge::TickOut tick(1, 0.0, {{sim::VehicleCommand::Kind::goal, 0, g, 0.0, 0, true}});
+    const bridge::TickOut tick(1, 0, 0.0, {{sim::VehicleCommand::Kind::goal, 0, g, 0.0, 0, true}}, {1, 1, 1});
     EXPECT_THROW(bridge::commands_of(tick.msg, -1, 3), bridge::BridgeError);  // NaN goal
   }
   {
-    bridge::TickOut tick(1, 0.0, {{sim::VehicleCommand::Kind::land, 0, Goal{}, 0.0, 0, true}});
+    bridge::TickOut tick(1, 0, 0.0, {{sim::VehicleCommand::Kind::land, 0, Goal{}, 0.0, 0, true}}, {1, 1, 1});
     tick.commands[0].kind = 9;
     EXPECT_THROW(bridge::commands_of(tick.msg, -1, 3), bridge::BridgeError);  // no such kind
   }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,10 @@ struct Result {
 // Runs a shell command line; its stderr is kept apart from its stdout.
 inline Result run_command(const std::string& command) {
   namespace fs = std::filesystem;
-  const fs::path err_file = fs::temp_directory_path() / ("eventfleet-cli-" + std::to_string(::getpid()) + ".err");
+  // One file per call: commands may run at once from several threads.
+  static std::atomic<int> calls{0};
+  const fs::path err_file = fs::temp_directory_path() /
+                            ("eventfleet-cli-" + std::to_string(::getpid()) + "-" + std::to_string(calls++) + ".err");
   const std::string cmd = command + " 2>" + err_file.string();
   Result r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
