@@ -71,6 +71,12 @@ class Writer : public Endpoint {
     const dds_return_t rc = dds_write(handle_, &sample);
     if (rc < 0) throw BridgeError(topic_ + ": write failed: " + dds_strretcode(rc));
   }
+  // The writer's handle, as readers see it in dds_sample_info_t::publication_handle.
+  dds_instance_handle_t publication_handle() const {
+    dds_instance_handle_t h = 0;
+    dds_get_instance_handle(handle_, &h);
+    return h;
+  }
   // Readers matched so far.
   int matched() const {
     dds_publication_matched_status_t s;
@@ -95,6 +101,11 @@ class Reader : public Endpoint {
   // Takes every sample waiting; calls f(const T&) on each valid one, and returns how many.
   template <class F>
   int take(F&& f) {
+    return take_with_info([&](const T& sample, const dds_sample_info_t&) { f(sample); });
+  }
+  // The same, with each sample's info (its writer: publication_handle).
+  template <class F>
+  int take_with_info(F&& f) {
     int taken = 0;
     for (;;) {
       void* samples[32] = {};
@@ -103,7 +114,7 @@ class Reader : public Endpoint {
       if (n < 0) throw BridgeError(topic_ + ": take failed: " + dds_strretcode(n));
       for (dds_return_t k = 0; k < n; ++k)
         if (infos[k].valid_data) {
-          f(*static_cast<const T*>(samples[k]));
+          f(*static_cast<const T*>(samples[k]), infos[k]);
           ++taken;
         }
       if (n > 0) dds_return_loan(handle_, samples, n);
