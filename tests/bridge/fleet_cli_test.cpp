@@ -85,6 +85,18 @@ TEST(FleetCli, AMissionAmongWallsIsTheSameOverDds) {
   EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
 
+TEST(FleetCli, ThirtyTwoUavProcessesRunOnOneHost) {
+  // 33 participants: past Cyclone's default MaxAutoParticipantIndex (9), which app/fleet.cpp raises.
+  const std::string sc = kSource + "/tests/scenarios/fleet32.yaml";
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration 8");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration 8");
+  ASSERT_EQ(fleet.status, 0) << fleet.err;
+  const auto a = nlohmann::json::parse(run.out);
+  EXPECT_EQ(a["fleet"].get<int>(), 32);
+  EXPECT_EQ(without_timings(a).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+}
+
 TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
   // A link lost for 20 s and one for good, a dead rotor, a UAV that lands: commands over the wire.
   const std::string sc = kSource + "/tests/scenarios/faults/node-fleet-failures.yaml";
