@@ -12,7 +12,7 @@ packages=(
   openmpi-bin libopenmpi-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools libfastrtps-dev
 )
 # npm comes with some nodejs builds and is a separate Debian package otherwise.
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi

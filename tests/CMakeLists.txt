@@ -50,7 +50,7 @@ if(EVENTFLEET_MPI)
 endif()
 ef_test(fuzz       ef_fuzz_harness)   # the fuzzers' seeds and regressions, replayed (fuzz/README.md)
 ef_test(campaign   ef_sim ef_core)
-ef_test(bridge     ef_bridge)   # DDS: the messages, and `eventfleet fleet` against `run` (cli.md)   # randomized missions against the invariants (docs/campaign.md)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge.cmake)  # DDS: messages, `eventfleet fleet` against `run`, Fast DDS   # randomized missions against the invariants (docs/campaign.md)
 # The soak (docs/soak.md): 100 UAVs for minutes of simulated time, too slow for the sanitized build, whose
 # suite does not list it.
 if(NOT EVENTFLEET_SANITIZE)

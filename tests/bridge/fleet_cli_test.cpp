@@ -213,6 +213,22 @@ TEST(FleetCli, AKilledUavProcessLosesNoEventAndARestartedOneFliesAgain) {
   fs::remove_all(dir);
 }
 
+TEST(FleetCli, AFastDdsReaderDecodesThePosesAsRos2PoseStamped) {
+  // A second vendor (tests/bridge/fastdds/pose_reader.cpp: Debian's Fast DDS, its own CDR decoding).
+  const std::string domain = std::to_string(100 + (::getpid() + 60) % 100);
+  test::Result reader;
+  std::thread read([&] {
+    reader = test::run_command(std::string(EVENTFLEET_FASTDDS_READER) + " " + domain + " rt/uav1/pose 500 120");
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto fleet = test::run_command("ROS_DOMAIN_ID=" + domain + " EVENTFLEET_HEARTBEAT_PERIOD=2 " + EVENTFLEET_BINARY +
+                                       " fleet " + kSource + "/scenarios/multi-uav.yaml --json --quiet --duration 30");
+  read.join();
+  EXPECT_EQ(fleet.status, 0) << fleet.err;
+  EXPECT_EQ(reader.status, 0) << reader.out << reader.err;
+  EXPECT_NE(reader.out.find("500 valid poses, 0 invalid"), std::string::npos) << reader.out;
+}
+
 TEST(FleetCli, BadInputIsRefusedWithExitCode2) {
   const std::string sc = kSource + "/scenarios/multi-uav.yaml";
   auto r = test::run_eventfleet("uav " + sc + " --id nosuch");

@@ -1,0 +1,12 @@
+# The bridge's tests (tests/bridge): the messages and `eventfleet fleet` in C++ (test_bridge), and a second
+# DDS vendor's reader of our poses: Fast DDS from Debian (libfastrtps-dev), built here, run by test_bridge.
+# Included from tests/CMakeLists.txt.
+ef_test(bridge ef_bridge)
+find_package(fastrtps REQUIRED)
+find_package(fastcdr REQUIRED)
+add_executable(fastdds_pose_reader ${CMAKE_CURRENT_SOURCE_DIR}/bridge/fastdds/pose_reader.cpp)
+target_link_libraries(fastdds_pose_reader PRIVATE fastrtps fastcdr)
+# Fast DDS's headers do not build warning-free under -Wpedantic -Werror.
+target_compile_options(fastdds_pose_reader PRIVATE -Wno-error -w)
+add_dependencies(test_bridge fastdds_pose_reader)
+target_compile_definitions(test_bridge PRIVATE EVENTFLEET_FASTDDS_READER="$<TARGET_FILE:fastdds_pose_reader>")
