@@ -10,7 +10,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <csignal>
 #include <cstdlib>
@@ -84,6 +86,21 @@ struct Children {
   }
 };
 
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - (q > 0 ? 1 : 0))];
+}
+
+// The lock-step's wall-clock figures, on stderr (they depend on the machine: never in a result).
+void print_stats(const bridge::FleetStats& s) {
+  std::cerr << fmt::format("fleet: {} control periods, round trip p50 {:.3f} ms, p99 {:.3f} ms; event to assignment "
+                           "({} dispatches) p50 {:.3f} ms, p99 {:.3f} ms; {} unreachable, {} joined again\n",
+                           s.round_trip.size(), 1e3 * percentile(s.round_trip, 0.5), 1e3 * percentile(s.round_trip, 0.99),
+                           s.event_round_trip.size(), 1e3 * percentile(s.event_round_trip, 0.5),
+                           1e3 * percentile(s.event_round_trip, 0.99), s.unreachable, s.rejoined);
+}
+
 void fly_fleet(const RunArgs& args, bool spawn) {
   if (args.scenario.empty()) throw InputError("SCENARIO: `fleet` and `ground` need a scenario file");
   const Scenario scenario = load_scenario(args.scenario);
@@ -108,7 +125,9 @@ void fly_fleet(const RunArgs& args, bool spawn) {
       names.push_back(v.id);
     }
   }
-  run_and_print(args, [&](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session); });
+  auto stats = std::make_shared<bridge::FleetStats>();
+  run_and_print(args, [&](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session, stats); });
+  if (!args.quiet) print_stats(*stats);
   if (spawn) {
     const auto failed = children.wait_all(names);
     if (!failed.empty()) {

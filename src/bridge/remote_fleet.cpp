@@ -1,6 +1,7 @@
 // The ground process's side of a fleet of UAV processes (remote_fleet.hpp).
 #include "bridge/remote_fleet.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -29,7 +30,8 @@ sim::VehicleStatusReport unreachable(sim::VehicleStatusReport s) {
 }
 }  // namespace
 
-RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::string& session)
+RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::string& session,
+                         std::shared_ptr<FleetStats> stats)
     : sim::MirroredFleet(sim::vehicle_ids(sc), sim::vehicle_starts(sc), sim::kStepsPerControlPeriod),
       participant_(domain),
       tick_(participant_, &eventfleet_msgs_msg_dds__Tick__desc, kTickTopic, QosProfile::lock_step,
@@ -43,7 +45,8 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
       members_(size(), 1),
       rejoined_(size(), 0),
       heard_(size(), SteadyClock::now()),
-      beating_(size(), 0) {
+      beating_(size(), 0),
+      stats_(std::move(stats)) {
   // Each UAV process reports once (period 0) when it hears the ground and every other UAV: its status
   // before the first period.
   const auto joined = collect(0, kJoinTimeout);
@@ -165,12 +168,23 @@ std::vector<sim::PeriodAccount> RemoteFleet::exchange(double t, const std::vecto
   revision_ = 0;
   now_time_ = t;
   commands_ = commands;
+  const auto sent = SteadyClock::now();
   const TickOut tick(period_, revision_, t, commands, members_);
   tick_.write(tick.msg);
   ClockMsg clock{};
   clock.clock = ros_time(t);
   clock_.write(clock);
   auto accounts = collect(period_, kPeriodTimeout);
+  if (stats_) {
+    const double trip = std::chrono::duration<double>(SteadyClock::now() - sent).count();
+    stats_->round_trip.push_back(trip);
+    const bool dispatch = std::any_of(commands.begin(), commands.end(), [](const sim::VehicleCommand& c) {
+      return c.kind == sim::VehicleCommand::Kind::goal && c.goal.kind == Goal::Kind::event;
+    });
+    if (dispatch) stats_->event_round_trip.push_back(trip);
+    stats_->unreachable = unreachable_count_;
+    stats_->rejoined = rejoin_count_;
+  }
   for (auto& a : accounts)
     if (a.arrival) a.arrival->time = t;
   return accounts;

@@ -20,10 +20,21 @@
 
 namespace ef::bridge {
 
+// Wall-clock figures of the lock-step (never part of a result): each period's round trip, from its Tick
+// written to the last UAV's Report read, and the same for the periods whose Tick carried an event's goals
+// (event to assignment: the goals are at the UAVs, planned, and acknowledged).
+struct FleetStats {
+  std::vector<double> round_trip;        // s, every period
+  std::vector<double> event_round_trip;  // s, the periods that sent UAVs to an event
+  int unreachable = 0, rejoined = 0;
+};
+
 class RemoteFleet final : public sim::MirroredFleet {
  public:
   // Blocks until every vehicle of the scenario has joined (kJoinTimeout: BridgeError naming the missing).
-  RemoteFleet(const Scenario& scenario, std::uint32_t domain, const std::string& session);
+  // `stats` (may be null) collects the lock-step's wall-clock figures.
+  RemoteFleet(const Scenario& scenario, std::uint32_t domain, const std::string& session,
+              std::shared_ptr<FleetStats> stats = nullptr);
   // Tells the UAV processes that the mission is over.
   ~RemoteFleet() override;
 
@@ -55,6 +66,7 @@ class RemoteFleet final : public sim::MirroredFleet {
   std::vector<std::chrono::steady_clock::time_point> heard_;  // per vehicle: its last heartbeat
   std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: kPeriodTimeout rules)
   int unreachable_count_ = 0, rejoin_count_ = 0;
+  std::shared_ptr<FleetStats> stats_;
 };
 
 }  // namespace ef::bridge
