@@ -50,6 +50,7 @@ if(EVENTFLEET_MPI)
 endif()
 ef_test(fuzz       ef_fuzz_harness)   # the fuzzers' seeds and regressions, replayed (fuzz/README.md)
 ef_test(campaign   ef_sim ef_core)
+ef_test(fleet      ef_sim)   # the fleet of VehicleNodes against the in-process fleet, bit for bit
 include(${CMAKE_CURRENT_SOURCE_DIR}/bridge/bridge.cmake)  # DDS: messages, `eventfleet fleet` against `run`, Fast DDS   # randomized missions against the invariants (docs/campaign.md)
 # The soak (docs/soak.md): 100 UAVs for minutes of simulated time, too slow for the sanitized build, whose
 # suite does not list it.

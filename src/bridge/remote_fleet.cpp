@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -41,19 +42,23 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
                session_partition(session)),
       heartbeats_(participant_, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, QosProfile::heartbeat,
                   session_partition(session)),
+      heartbeat_out_(participant_, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic, QosProfile::heartbeat,
+                     session_partition(session)),
       heartbeat_(heartbeat_period()),
       members_(size(), 1),
       rejoined_(size(), 0),
       heard_(size(), SteadyClock::now()),
       beating_(size(), 0),
       stats_(std::move(stats)) {
-  // Each UAV process reports once (period 0) when it hears the ground and every other UAV: its status
-  // before the first period.
+  // Each UAV process says hello (a Report of period 0: its status before the first period) to the ground's
+  // probes (Ticks of period 0) once it hears every other UAV (uav_process.cpp).
   const auto joined = collect(0, kJoinTimeout);
   for (std::size_t v = 0; v < joined.size(); ++v) set_mirror(v, joined[v].status);
+  ground_beat_ = std::make_unique<Heartbeats>(heartbeat_out_, kGroundSender, heartbeat_);
 }
 
 RemoteFleet::~RemoteFleet() {
+  ground_beat_.reset();
   try {
     const TickOut end(kEndPeriod, 0, 0.0, {}, members_);
     tick_.write(end.msg);
@@ -95,7 +100,11 @@ std::vector<sim::PeriodAccount> RemoteFleet::collect(std::uint64_t period, std::
       throw BridgeError(period == 0 ? fmt::format("no UAV process joined for {} within {} s", names, timeout.count())
                                     : fmt::format("no report of period {} from {} within {} s", period, names, timeout.count()));
     }
-    reports_.wait(std::min<SteadyClock::duration>(deadline - now, heartbeat_));
+    if (period == 0) {
+      const TickOut probe(0, 0, 0.0, {}, members_);
+      tick_.write(probe.msg);
+    }
+    reports_.wait(std::min<SteadyClock::duration>(deadline - now, period == 0 ? std::chrono::milliseconds(50) : heartbeat_));
     reports_.take([&](const ReportMsg& msg) {
       if (msg.vehicle >= got.size()) return;  // not a vehicle of this fleet
       const std::size_t v = msg.vehicle;

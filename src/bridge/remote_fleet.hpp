@@ -14,6 +14,7 @@
 #include <string>
 
 #include "bridge/dds.hpp"
+#include "bridge/heartbeats.hpp"
 #include "bridge/messages.hpp"
 #include "core/scenario.hpp"
 #include "sim/mirrored_fleet.hpp"
@@ -56,6 +57,8 @@ class RemoteFleet final : public sim::MirroredFleet {
   Writer<ClockMsg> clock_;
   Reader<ReportMsg> reports_;
   Reader<HeartbeatMsg> heartbeats_;
+  Writer<HeartbeatMsg> heartbeat_out_;
+  std::unique_ptr<Heartbeats> ground_beat_;  // the ground's own, from the first period on
   std::uint64_t period_ = 0;
   std::uint32_t revision_ = 0;             // of the current period's Tick
   double now_time_ = 0.0;                  // the current period's start

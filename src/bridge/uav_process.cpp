@@ -1,7 +1,9 @@
 // One UAV as its own process (uav_process.hpp).
 #include "bridge/uav_process.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <iostream>
 #include <chrono>
 #include <optional>
 #include <random>
@@ -11,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "bridge/dds.hpp"
+#include "bridge/heartbeats.hpp"
 #include "bridge/messages.hpp"
 #include "bridge/topics.hpp"
 #include "core/error.hpp"
@@ -22,35 +25,32 @@ namespace ef::bridge {
 namespace {
 using SteadyClock = std::chrono::steady_clock;
 
-// Heartbeats from a thread of their own, every period, until stopped.
-class Heartbeats {
- public:
-  Heartbeats(Writer<HeartbeatMsg>& writer, std::size_t vehicle, std::chrono::nanoseconds period)
-      : thread_([this, &writer, vehicle, period] {
-          HeartbeatMsg msg{};
-          msg.vehicle = static_cast<std::uint32_t>(vehicle);
-          msg.incarnation = std::random_device{}();
-          while (!stop_.load()) {
-            msg.period = finished_.load();
-            try {
-              writer.write(msg);
-            } catch (const BridgeError&) {
-              // The next one may pass; the ground judges by their absence.
-            }
-            std::this_thread::sleep_for(period);
-          }
-        }) {}
-  ~Heartbeats() {
-    stop_ = true;
-    thread_.join();
+// The ground fell silent (no Tick and no heartbeat of its own): the lock-step is over for this UAV. It holds
+// where it is, lands once the silence has lasted land_after, flying on wall time (one control period every
+// 10 ms) and publishing its pose, and ends once it is down.
+[[noreturn]] void fail_safe(sim::VehicleNode& node, Writer<PoseStampedMsg>& pose, const std::string& id, double t,
+                            SteadyClock::time_point last_heard, std::chrono::nanoseconds land_after) {
+  const auto since = [&] { return std::chrono::duration<double>(SteadyClock::now() - last_heard).count(); };
+  std::cerr << fmt::format("{}: nothing from the ground for {:.2f} s: holding\n", id, since());
+  node.hold();
+  bool landing = false;
+  auto next = SteadyClock::now();
+  for (;;) {
+    if (!landing && SteadyClock::now() - last_heard > land_after) {
+      std::cerr << fmt::format("{}: nothing from the ground for {:.2f} s: landing\n", id, since());
+      node.apply(sim::VehicleCommand{sim::VehicleCommand::Kind::land, static_cast<int>(node.vehicle()), Goal{}, 0.0, 0, true});
+      landing = true;
+    }
+    const sim::PeriodAccount account = node.fly_alone(t, sim::kStepsPerControlPeriod);
+    t += sim::kStepsPerControlPeriod * control::FlightStack::step_seconds;
+    pose.write(pose_msg(account.status.state, account.status.state.time));
+    if (landing && !account.status.airborne)
+      throw BridgeError(fmt::format("{}: the ground fell silent; held, then landed", id));
+    next += std::chrono::milliseconds(10);
+    std::this_thread::sleep_until(next);
   }
-  void finished(std::uint64_t period) { finished_ = period; }
+}
 
- private:
-  std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> finished_{0};
-  std::thread thread_;
-};
 }  // namespace
 
 std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const UavProcessOptions& options) {
@@ -74,28 +74,31 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
 
   sim::VehicleNode node(sc, vehicle, sim::mission_space(sc), sim::mission_avoidance(sc));
 
-  // Join: the ground's Tick writer and Report reader, and every UAV's Neighbour reader and writer (its own
-  // among them) are matched, so that nothing of the first period is lost. A process that joins a mission
-  // under way (a restart) finds fewer: it waits for the ground alone, then for its place in a Tick.
-  const auto deadline = SteadyClock::now() + kJoinTimeout;
-  const int peers = static_cast<int>(fleet);
-  std::optional<SteadyClock::time_point> ground_seen;
-  for (;;) {
-    const auto now = SteadyClock::now();
-    if (!ground_seen && ticks.matched() >= 1 && reports.matched() >= 1) ground_seen = now;
-    const bool all = to_neighbours.matched() >= peers && from_neighbours.matched() >= peers;
-    if (ground_seen && (all || now > *ground_seen + std::chrono::seconds(10))) break;
-    if (now > deadline)
-      throw BridgeError(fmt::format("{}: no ground process appeared within {} s", id, kJoinTimeout.count()));
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  Heartbeats heartbeats(heartbeat_writer, vehicle, beat);
-  {
+  Reader<HeartbeatMsg> ground_beats(participant, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic,
+                                    QosProfile::heartbeat, partition);
+  Heartbeats heartbeats(heartbeat_writer, static_cast<std::uint32_t>(vehicle), beat);
+  // Its watchdog on the ground: it holds after hearing nothing for hold_after, and lands after land_after
+  // (0.5 s and 2 s, or longer where the heartbeat period is long).
+  const std::chrono::nanoseconds hold_after = std::max<std::chrono::nanoseconds>(std::chrono::milliseconds(500), 2 * beat);
+  const std::chrono::nanoseconds land_after = std::max<std::chrono::nanoseconds>(std::chrono::seconds(2), 8 * beat);
+  auto ground_heard = SteadyClock::now();
+  double last_time = 0.0;
+  // Joining (period 0), with no trust in matched counts (another vendor's or a relay's readers count too):
+  // it publishes its presence (a Neighbour of period 0) every 50 ms until its first period; once it has
+  // heard every UAV's presence, it answers each of the ground's probes (Ticks of period 0) with its hello
+  // (a Report of period 0). Whoever it heard, hears it: reliable delivery has begun both ways. A process
+  // that joins a mission under way (a restart) hears Ticks of later periods instead, and says hello to
+  // those, once a second, until a Tick names it a member.
+  const auto join_deadline = SteadyClock::now() + kJoinTimeout;
+  std::vector<std::uint8_t> present(fleet);
+  auto next_presence = SteadyClock::now();
+  auto next_late_hello = SteadyClock::now();
+  const auto say_hello = [&] {
     sim::PeriodAccount hello;
     hello.status = node.status();
     const ReportOut joined(0, vehicle, hello);
     reports.write(joined.msg);
-  }
+  };
 
   std::uint64_t period = 0;
   std::vector<avoidance::NeighbourMessage> flying;
@@ -110,18 +113,47 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
     const auto tick_deadline = SteadyClock::now() + kPeriodTimeout;
     while (!time && !end) {
       const auto now = SteadyClock::now();
-      if (now >= tick_deadline)
+      ground_beats.take([&](const HeartbeatMsg& msg) {
+        if (msg.vehicle == kGroundSender) ground_heard = SteadyClock::now();
+      });
+      if (period == 0) {
+        if (now >= next_presence) {
+          to_neighbours.write(neighbour_msg(0, vehicle, std::nullopt));
+          next_presence = now + std::chrono::milliseconds(50);
+        }
+        from_neighbours.take([&](const NeighbourMsg& msg) {
+          if (msg.vehicle < fleet) present[msg.vehicle] = 1;
+        });
+        if (now > join_deadline)
+          throw BridgeError(fmt::format("{}: not in a mission {} s after starting (is the ground process running?)", id,
+                                        kJoinTimeout.count()));
+      }
+      if (period > 0 && SteadyClock::now() - ground_heard > hold_after)
+        fail_safe(node, pose, id, last_time + sim::kStepsPerControlPeriod * control::FlightStack::step_seconds,
+                  ground_heard, land_after);
+      if (period > 0 && now >= tick_deadline)
         throw BridgeError(fmt::format("{}: no Tick of period {} within {} s", id, period + 1, kPeriodTimeout.count()));
-      ticks.wait(tick_deadline - now);
+      ticks.wait(std::chrono::milliseconds(period == 0 ? 20 : 50));
       ticks.take([&](const TickMsg& msg) {
         if (msg.period == kEndPeriod) end = true;
-        if (end || time || msg.period <= period || (period > 0 && msg.period != period + 1)) return;
+        if (end || time) return;
+        if (msg.period == 0) {  // the ground's probe while the fleet joins
+          if (period == 0 && std::all_of(present.begin(), present.end(), [](std::uint8_t p) { return p != 0; })) say_hello();
+          return;
+        }
+        if (msg.period <= period || (period > 0 && msg.period != period + 1)) return;
         if (!is_member(msg, vehicle)) {
           // Taken out of the lock-step (it was not heard in time): another process must take its place.
           if (period > 0) throw BridgeError(fmt::format("{}: the ground took this UAV out of the mission at period {}", id, msg.period));
-          return;  // joined again: not in service yet
+          if (SteadyClock::now() >= next_late_hello) {  // joined a mission under way: not in service yet
+            say_hello();
+            next_late_hello = SteadyClock::now() + std::chrono::seconds(1);
+          }
+          return;
         }
         time = msg.time;
+        last_time = msg.time;
+        ground_heard = SteadyClock::now();
         period = msg.period;
         revision = msg.revision;
         commands = commands_of(msg, static_cast<int>(vehicle), fleet);

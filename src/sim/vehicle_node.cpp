@@ -106,6 +106,21 @@ PeriodAccount VehicleNode::finish_period(double t, std::span<const avoidance::Ne
   return account;
 }
 
+void VehicleNode::hold() {
+  Goal here;
+  here.vehicle = static_cast<int>(vehicle_);
+  here.kind = Goal::Kind::coverage;
+  here.position = uav_.state().position;
+  apply(VehicleCommand{VehicleCommand::Kind::goal, here.vehicle, here, 0.0, 0, true});
+  outcomes_.clear();
+}
+
+PeriodAccount VehicleNode::fly_alone(double t, int steps) {
+  std::vector<avoidance::NeighbourMessage> self;
+  if (auto m = begin_period()) self.push_back(*m);
+  return finish_period(t, self, steps);
+}
+
 VehicleStatusReport VehicleNode::status() const {
   VehicleStatusReport s;
   s.state = uav_.state();

@@ -75,6 +75,11 @@ class VehicleNode {
   PeriodAccount finish_period(double t, std::span<const avoidance::NeighbourMessage> fleet, int steps);
   VehicleStatusReport status() const;
 
+  // Alone (its fail-safe when the ground is silent: bridge/uav_process.hpp): holds where it is, and flies
+  // a period with no neighbours' messages (the walls still bound it).
+  void hold();
+  PeriodAccount fly_alone(double t, int steps);
+
  private:
   std::size_t vehicle_;
   individual::IndividualConfig config_;

@@ -29,6 +29,15 @@ namespace {
 
 const std::string kSource = EVENTFLEET_SOURCE_DIR;
 
+// The Debug build under ASan flies many times slower: shorter missions there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+std::string seconds(int release, int sanitized) { return std::to_string(kSanitized ? sanitized : release); }
+
+
 nlohmann::json without_timings(nlohmann::json j) {
   if (j.is_object()) {
     for (const char* key : {"seconds", "real_time_factor", "wall_seconds"}) j.erase(key);
@@ -78,7 +87,7 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
   Writer<ReportMsg> report_out(participant, &eventfleet_msgs_msg_dds__Report__desc, kReportTopic, QosProfile::lock_step, partition);
 
   std::atomic<bool> done{false};
-  std::atomic<long> duplicated{0}, late{0};
+  std::atomic<long> duplicated{0}, late{0}, ticks{0}, neighbours{0}, reports{0};
   std::deque<Copy> held;
   const auto send = [&](const Copy& c) {
     switch (c.kind) {
@@ -117,6 +126,7 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
         c.period = m.period;
         c.revision = m.revision;
         c.time = m.time;
+        ++ticks;
         c.commands = commands_of(m, -1, fleet_size);
         c.members.assign(fleet_size, 0);
         for (std::size_t v = 0; v < fleet_size; ++v) c.members[v] = is_member(m, v) ? 1 : 0;
@@ -126,6 +136,7 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
         if (info.publication_handle == neighbour_self) return;
         Copy c;
         c.kind = Copy::Kind::neighbour;
+        ++neighbours;
         c.neighbour = m;
         relay(std::move(c));
       });
@@ -135,6 +146,7 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
         c.kind = Copy::Kind::report;
         c.period = m.period;
         c.vehicle = m.vehicle;
+        ++reports;
         c.account = account_of(m);
         relay(std::move(c));
       });
@@ -142,15 +154,19 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
   });
 
   const std::string sc = kSource + "/scenarios/multi-uav.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration 40");
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(40, 15));
   const auto fleet = test::run_command("EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=2 " +
-                                       EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration 40");
+                                       EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(40, 15));
   done = true;
   chaos.join();
   ASSERT_EQ(run.status, 0) << run.err;
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   // The relay heard the fleet: every period's Tick, eight Neighbours and eight Reports, and sent them again.
-  EXPECT_GT(duplicated.load(), 4000 * 17);
-  EXPECT_GT(late.load(), 4000 * 17);
+  const long periods = (kSanitized ? 15 : 40) * 100;
+  EXPECT_GT(ticks.load(), periods * 9 / 10);
+  EXPECT_GT(neighbours.load(), periods * 8 * 9 / 10);
+  EXPECT_GT(reports.load(), periods * 8 * 9 / 10);
+  EXPECT_EQ(duplicated.load(), ticks.load() + neighbours.load() + reports.load());
+  EXPECT_GT(late.load(), duplicated.load() - 10);
   EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
 }

@@ -31,6 +31,15 @@ namespace {
 
 const std::string kSource = EVENTFLEET_SOURCE_DIR;
 
+// The Debug build under ASan flies many times slower: shorter missions there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+std::string seconds(int release, int sanitized) { return std::to_string(kSanitized ? sanitized : release); }
+
+
 // The tests that compare a fleet with `run` give the UAVs 6 s (3 heartbeats of 2 s) before one counts as
 // unreachable, so that a loaded machine (a parallel build, the sanitized suite) cannot take a live UAV out
 // and change the mission.
@@ -56,16 +65,26 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// This process's DDS: the same host-only configuration the fleet's processes take (app/fleet.cpp).
+void keep_to_this_host() {
+  ::setenv("CYCLONEDDS_URI",
+           "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+           "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+           "<MaxAutoParticipantIndex>200</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+           "</Discovery></Domain></CycloneDDS>",
+           1);
+}
+
 }  // namespace
 
 TEST(FleetCli, ProcessesOnDdsFlyTheMissionOfRunToTheLastDigit) {
   const fs::path dir = fs::temp_directory_path() / ("eventfleet-fleet-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string sc = kSource + "/scenarios/multi-uav.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration 90 --out " + (dir / "run").string());
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(90, 40) + " --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.err;
   const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc +
-                                       " --json --quiet --duration 90 --out " + (dir / "fleet").string());
+                                       " --json --quiet --duration " + seconds(90, 40) + " --out " + (dir / "fleet").string());
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   const auto a = nlohmann::json::parse(run.out), b = nlohmann::json::parse(fleet.out);
   EXPECT_GE(a["summary"]["generated"].get<int>(), 1);
@@ -78,9 +97,9 @@ TEST(FleetCli, ProcessesOnDdsFlyTheMissionOfRunToTheLastDigit) {
 
 TEST(FleetCli, AMissionAmongWallsIsTheSameOverDds) {
   const std::string sc = kSource + "/scenarios/fleet20-obstacles.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration 25");
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(25, 10));
   ASSERT_EQ(run.status, 0) << run.err;
-  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration 25");
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(25, 10));
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
@@ -88,9 +107,9 @@ TEST(FleetCli, AMissionAmongWallsIsTheSameOverDds) {
 TEST(FleetCli, ThirtyTwoUavProcessesRunOnOneHost) {
   // 33 participants: past Cyclone's default MaxAutoParticipantIndex (9), which app/fleet.cpp raises.
   const std::string sc = kSource + "/tests/scenarios/fleet32.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration 8");
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(8, 4));
   ASSERT_EQ(run.status, 0) << run.err;
-  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration 8");
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(8, 4));
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   const auto a = nlohmann::json::parse(run.out);
   EXPECT_EQ(a["fleet"].get<int>(), 32);
@@ -100,9 +119,10 @@ TEST(FleetCli, ThirtyTwoUavProcessesRunOnOneHost) {
 TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
   // A link lost for 20 s and one for good, a dead rotor, a UAV that lands: commands over the wire.
   const std::string sc = kSource + "/tests/scenarios/faults/node-fleet-failures.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet");
+  const std::string duration = " --duration " + seconds(150, 90);
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet" + duration);
   ASSERT_EQ(run.status, 0) << run.err;
-  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet");
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet" + duration);
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   const auto a = nlohmann::json::parse(run.out);
   EXPECT_GE(a["summary"]["supervisor"]["landings"].get<int>(), 1) << a["summary"];
@@ -115,12 +135,7 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
   ::setenv("EVENTFLEET_HEARTBEAT_PERIOD", "2", 1);
   // The same host-only configuration the fleet's processes take (app/fleet.cpp).
-  ::setenv("CYCLONEDDS_URI",
-           "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-           "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-           "<MaxAutoParticipantIndex>200</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-           "</Discovery></Domain></CycloneDDS>",
-           1);
+  keep_to_this_host();
   bridge::Participant participant(bridge::ros_domain_id());
   bridge::Reader<bridge::PoseStampedMsg> poses(participant, &geometry_msgs_msg_dds__PoseStamped__desc,
                                                bridge::pose_topic("uav1"), bridge::QosProfile::sensor_data);
@@ -128,7 +143,7 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   std::string err;
   std::thread fleet([&] {
     const auto r = test::run_command(std::string(EVENTFLEET_BINARY) + " fleet " + kSource +
-                                     "/scenarios/multi-uav.yaml --json --quiet --duration 30");
+                                     "/scenarios/multi-uav.yaml --json --quiet --duration " + seconds(30, 25));
     err = r.err;
     status = r.status;
   });
@@ -222,11 +237,60 @@ TEST(FleetCli, AFastDdsReaderDecodesThePosesAsRos2PoseStamped) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const auto fleet = test::run_command("ROS_DOMAIN_ID=" + domain + " EVENTFLEET_HEARTBEAT_PERIOD=2 " + EVENTFLEET_BINARY +
-                                       " fleet " + kSource + "/scenarios/multi-uav.yaml --json --quiet --duration 30");
+                                       " fleet " + kSource + "/scenarios/multi-uav.yaml --json --quiet --duration " +
+                                       seconds(30, 10));
   read.join();
   EXPECT_EQ(fleet.status, 0) << fleet.err;
   EXPECT_EQ(reader.status, 0) << reader.out << reader.err;
   EXPECT_NE(reader.out.find("500 valid poses, 0 invalid"), std::string::npos) << reader.out;
+}
+
+TEST(FleetCli, UavsHoldThenLandWhenTheGroundFallsSilent) {
+  const std::string session = "silent_" + std::to_string(::getpid());
+  const std::string domain = std::to_string(100 + (::getpid() + 40) % 100);
+  ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  keep_to_this_host();
+  bridge::Participant participant(bridge::ros_domain_id());
+  bridge::Reader<bridge::PoseStampedMsg> poses(participant, &geometry_msgs_msg_dds__PoseStamped__desc,
+                                               bridge::pose_topic("uav1"), bridge::QosProfile::sensor_data);
+  const fs::path err = fs::temp_directory_path() / ("eventfleet-silent-" + std::to_string(::getpid()) + ".err");
+  std::thread mission([&] {
+    test::run_command("sh -c 'EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=0.1 " + EVENTFLEET_BINARY +
+                      " fleet " + kSource + "/tests/scenarios/multi-uav-busy.yaml --quiet > /dev/null 2>" + err.string() + "'");
+  });
+  const std::string uavs = "pgrep -f -- '[-]-session " + session + "$'";
+  // (Anchored: the shells that run the fleet and pgrep hold the same words further on.)
+  const std::string ground = "pgrep -f -- '^[^ ]*eventfleet fleet .*multi-uav-busy.yaml --quiet'";
+  for (int k = 0; k < 200 && test::run_command(uavs).status != 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  int before = 0, after = 0;
+  double last_z = 1.0;
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3); std::chrono::steady_clock::now() < until;) {
+    poses.wait(std::chrono::milliseconds(50));
+    poses.take([&](const bridge::PoseStampedMsg&) { ++before; });
+  }
+  const auto pid = test::run_command(ground);
+  ASSERT_EQ(pid.status, 0) << "no ground process to kill";
+  ASSERT_EQ(test::run_command("kill -9 " + pid.out).status, 0);
+  mission.join();
+  // The UAV processes hold, land and end by themselves.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (test::run_command(uavs).status == 0 && std::chrono::steady_clock::now() < deadline) {
+    poses.wait(std::chrono::milliseconds(100));
+    poses.take([&](const bridge::PoseStampedMsg& m) {
+      ++after;
+      last_z = m.pose.position.z;
+    });
+  }
+  EXPECT_NE(test::run_command(uavs).status, 0) << "UAV processes still running 60 s after the ground died";
+  const std::string log = slurp(err);
+  fs::remove(err);
+  EXPECT_GT(before, 100);
+  EXPECT_GT(after, 100) << "no poses while holding and landing";
+  EXPECT_LT(last_z, 0.1) << "uav1 did not land";
+  EXPECT_NE(log.find("uav1: nothing from the ground for"), std::string::npos) << log;
+  EXPECT_NE(log.find("holding"), std::string::npos) << log;
+  EXPECT_NE(log.find("landing"), std::string::npos) << log;
+  EXPECT_NE(log.find("uav1: the ground fell silent; held, then landed"), std::string::npos) << log;
 }
 
 TEST(FleetCli, BadInputIsRefusedWithExitCode2) {

@@ -16,6 +16,15 @@ using namespace ef;
 
 namespace {
 
+// The Debug build under ASan flies about fifty times slower: shorter missions there, long enough for their
+// events and failures.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+double seconds(double release, double sanitized) { return kSanitized ? sanitized : release; }
+
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void expect_same_mission(const std::string& file, double duration) {
@@ -78,18 +87,18 @@ void expect_same_mission(const std::string& file, double duration) {
 
 }  // namespace
 
-TEST(NodeFleet, FliesTheMultiUavMissionOfTheLocalFleetBitForBit) { expect_same_mission("scenarios/multi-uav.yaml", 150.0); }
+TEST(NodeFleet, FliesTheMultiUavMissionOfTheLocalFleetBitForBit) { expect_same_mission("scenarios/multi-uav.yaml", seconds(150.0, 40.0)); }
 
 TEST(NodeFleet, FliesAMissionAmongWallsBitForBit) {
-  expect_same_mission("scenarios/fleet20-obstacles.yaml", 50.0);
+  expect_same_mission("scenarios/fleet20-obstacles.yaml", seconds(50.0, 12.0));
 }
 
-TEST(NodeFleet, FliesCrowdedEventsBitForBit) { expect_same_mission("tests/scenarios/crowded-four.yaml", 120.0); }
+TEST(NodeFleet, FliesCrowdedEventsBitForBit) { expect_same_mission("tests/scenarios/crowded-four.yaml", seconds(120.0, 30.0)); }
 
 TEST(NodeFleet, FliesFailuresAndSupervisorLandingsBitForBit) {
-  expect_same_mission("tests/scenarios/faults/node-fleet-failures.yaml", 150.0);
+  expect_same_mission("tests/scenarios/faults/node-fleet-failures.yaml", seconds(150.0, 90.0));
 }
 
 TEST(NodeFleet, FliesTurbulenceAndSensingNoiseBitForBit) {
-  expect_same_mission("tests/scenarios/faults/multi-uav-turbulence.yaml", 100.0);
+  expect_same_mission("tests/scenarios/faults/multi-uav-turbulence.yaml", seconds(100.0, 30.0));
 }
