@@ -91,6 +91,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
   // those, once a second, until a Tick names it a member.
   const auto join_deadline = SteadyClock::now() + kJoinTimeout;
   std::vector<std::uint8_t> present(fleet);
+  std::vector<NeighbourMsg> early;  // Neighbour messages of a period taken while joining
   auto next_presence = SteadyClock::now();
   auto next_late_hello = SteadyClock::now();
   const auto say_hello = [&] {
@@ -123,6 +124,8 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
         }
         from_neighbours.take([&](const NeighbourMsg& msg) {
           if (msg.vehicle < fleet) present[msg.vehicle] = 1;
+          // A faster UAV's message of the first period, before this one has its Tick: kept for it.
+          if (msg.period != 0) early.push_back(msg);
         });
         if (now > join_deadline)
           throw BridgeError(fmt::format("{}: not in a mission {} s after starting (is the ground process running?)", id,
@@ -174,6 +177,13 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
       for (std::size_t v = 0; v < fleet; ++v) n += member[v] && !heard[v];
       return n;
     };
+    const auto hear = [&](const NeighbourMsg& msg) {
+      if (msg.period != period || msg.vehicle >= fleet || heard[msg.vehicle]) return;
+      heard[msg.vehicle] = 1;
+      if (msg.flying) flying.push_back(neighbour_of(msg));
+    };
+    for (const auto& msg : early) hear(msg);
+    early.clear();
     const auto heard_deadline = SteadyClock::now() + kPeriodTimeout;
     while (missing() > 0) {
       const auto now = SteadyClock::now();
@@ -181,11 +191,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
         throw BridgeError(fmt::format("{}: {} neighbour messages of period {} missing after {} s", id, missing(), period,
                                       kPeriodTimeout.count()));
       from_neighbours.wait(std::min<SteadyClock::duration>(heard_deadline - now, beat));
-      from_neighbours.take([&](const NeighbourMsg& msg) {
-        if (msg.period != period || msg.vehicle >= fleet || heard[msg.vehicle]) return;
-        heard[msg.vehicle] = 1;
-        if (msg.flying) flying.push_back(neighbour_of(msg));
-      });
+      from_neighbours.take(hear);
       ticks.take([&](const TickMsg& msg) {
         if (msg.period != period || msg.revision <= revision) return;
         if (!is_member(msg, vehicle))

@@ -8,5 +8,9 @@ add_executable(fastdds_pose_reader ${CMAKE_CURRENT_SOURCE_DIR}/bridge/fastdds/po
 target_link_libraries(fastdds_pose_reader PRIVATE fastrtps fastcdr)
 # Fast DDS's headers do not build warning-free under -Wpedantic -Werror.
 target_compile_options(fastdds_pose_reader PRIVATE -Wno-error -w)
+# Another vendor's program, not ours to sanitize: ASan reports Fast DDS's own allocations across its
+# uninstrumented library (new-delete-type-mismatch inside TypeSupport).
+target_compile_options(fastdds_pose_reader PRIVATE -fno-sanitize=all)
+target_link_options(fastdds_pose_reader PRIVATE -fno-sanitize=all)
 add_dependencies(test_bridge fastdds_pose_reader)
 target_compile_definitions(test_bridge PRIVATE EVENTFLEET_FASTDDS_READER="$<TARGET_FILE:fastdds_pose_reader>")
