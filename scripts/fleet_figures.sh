@@ -15,9 +15,10 @@ echo "| UAV processes | real-time factor | round trip p50 / p99 (ms) | event to 
 echo "|---|---|---|---|---|---|"
 for n in "${sizes[@]}"; do
   sed "s/fleet: {count: 32}/fleet: {count: $n}/" tests/scenarios/fleet32.yaml > "$tmp/fleet$n.yaml"
-  unshare -rn sh -c "ip link set lo up; b0=\$(cat /sys/class/net/lo/statistics/tx_bytes);
+  # /proc/net/dev is the namespace's own (sysfs would show the host's): lo's transmitted bytes, field 10.
+  unshare -rn sh -c "ip link set lo up; b0=\$(awk '/lo:/ { print \$10 }' /proc/net/dev);
     '$bin' fleet '$tmp/fleet$n.yaml' --duration $seconds > '$tmp/out$n' 2> '$tmp/err$n';
-    b1=\$(cat /sys/class/net/lo/statistics/tx_bytes); echo \$((b1 - b0)) > '$tmp/bytes$n'"
+    b1=\$(awk '/lo:/ { print \$10 }' /proc/net/dev); echo \$((b1 - b0)) > '$tmp/bytes$n'"
   wall=$(sed -n 's/.* simulated in \([0-9.]*\) s (\([0-9.]*\)x real time).*/\1/p' "$tmp/out$n")
   factor=$(sed -n 's/.* simulated in \([0-9.]*\) s (\([0-9.]*\)x real time).*/\2/p' "$tmp/out$n")
   stats=$(grep '^fleet: ' "$tmp/err$n" | tail -1)

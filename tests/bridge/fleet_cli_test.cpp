@@ -174,7 +174,7 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
 TEST(FleetCli, AKilledUavProcessLosesNoEventAndARestartedOneFliesAgain) {
   const std::string session = "kill_" + std::to_string(::getpid());
   const std::string env = "ROS_DOMAIN_ID=" + std::to_string(100 + (::getpid() + 25) % 100) +
-                          " EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=0.1 ";
+                          " EVENTFLEET_SESSION=" + session + " ";
   const std::string sc = kSource + "/tests/scenarios/multi-uav-busy.yaml";
   const fs::path dir = fs::temp_directory_path() / ("eventfleet-kill-" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -255,7 +255,7 @@ TEST(FleetCli, UavsHoldThenLandWhenTheGroundFallsSilent) {
                                                bridge::pose_topic("uav1"), bridge::QosProfile::sensor_data);
   const fs::path err = fs::temp_directory_path() / ("eventfleet-silent-" + std::to_string(::getpid()) + ".err");
   std::thread mission([&] {
-    test::run_command("sh -c 'EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=0.1 " + EVENTFLEET_BINARY +
+    test::run_command("sh -c 'EVENTFLEET_SESSION=" + session + " " + EVENTFLEET_BINARY +
                       " fleet " + kSource + "/tests/scenarios/multi-uav-busy.yaml --quiet > /dev/null 2>" + err.string() + "'");
   });
   const std::string uavs = "pgrep -f -- '[-]-session " + session + "$'";
