@@ -17,7 +17,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +33,8 @@
 #include "bridge/uav_process.hpp"
 #include "core/error.hpp"
 #include "scenario/load_scenario.hpp"
+#include "server/station.hpp"
+#include "server/web_server.hpp"
 
 extern char** environ;
 
@@ -101,7 +105,28 @@ void print_stats(const bridge::FleetStats& s) {
                            1e3 * percentile(s.event_round_trip, 0.99), s.unreachable, s.rejoined);
 }
 
-void fly_fleet(const RunArgs& args, bool spawn) {
+// `ground --port`: the ground station's API and page on the fleet of processes (serve.cpp's, live: the
+// mission runs until the operator stops the process).
+void serve_fleet(const RunArgs& args, const server::ServerOptions& server_options, double speed, std::uint32_t domain,
+                 const std::string& session) {
+  server::StationOptions options;
+  options.scenario_file = args.scenario;
+  options.scenario_dir = std::filesystem::absolute(options.scenario_file).parent_path();
+  options.speed = speed;
+  if (args.policy == "lloyd") options.policy = sim::CoveragePolicy::lloyd;
+  if (args.policy == "static") options.policy = sim::CoveragePolicy::static_;
+  if (!server::is_loopback_host(server_options.host) && server_options.token.empty())
+    throw InputError("--host: binding to " + server_options.host + " (not loopback) needs --token");
+  options.fleet = [domain, session](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session); };
+  server::Station station(options);
+  server::WebServer web(station, server_options);
+  std::cerr << "eventfleet ground: http://" << server_options.host << ":" << web.port() << "/" << std::endl;
+  station.start();
+  web.run(/*handle_signals=*/true);
+  station.stop();
+}
+
+void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* serve = nullptr, double speed = 1.0) {
   if (args.scenario.empty()) throw InputError("SCENARIO: `fleet` and `ground` need a scenario file");
   const Scenario scenario = load_scenario(args.scenario);
   keep_to_this_host();
@@ -124,6 +149,10 @@ void fly_fleet(const RunArgs& args, bool spawn) {
       children.pids.push_back(pid);
       names.push_back(v.id);
     }
+  }
+  if (serve) {
+    serve_fleet(args, *serve, speed, domain, session);
+    return;
   }
   auto stats = std::make_shared<bridge::FleetStats>();
   run_and_print(args, [&](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session, stats); });
@@ -152,12 +181,26 @@ void add_fleet_commands(CLI::App& root, int& exit_code) {
   });
 
   auto ground_args = std::make_shared<RunArgs>();
+  struct GroundServe {
+    std::optional<int> port;
+    server::ServerOptions server;
+    double speed = 1.0;
+  };
+  auto serve = std::make_shared<GroundServe>();
   auto* ground = root.add_subcommand(
       "ground", "the Group System's process of a fleet on DDS: waits for one `eventfleet uav` per vehicle");
   ground->add_option("scenario", ground_args->scenario, "scenario file")->required();
   add_run_options(ground, *ground_args);
-  ground->callback([ground_args, &exit_code] {
-    fly_fleet(*ground_args, false);
+  ground->add_option("--port", serve->port, "serve the ground station's API and page on this port (as `serve`), live");
+  ground->add_option("--host", serve->server.host, "with --port: the address to bind (non-loopback needs --token)");
+  ground->add_option("--token", serve->server.token, "with --port: the secret every request must carry");
+  ground->add_option("--speed", serve->speed, "with --port: simulated seconds per second (1, 2, 5, 10; 0: as fast as possible)");
+  ground->callback([ground_args, serve, &exit_code] {
+    if (serve->port) {
+      if (*serve->port < 0 || *serve->port > 65535) throw InputError("--port: not a TCP port (0-65535)");
+      serve->server.port = *serve->port;
+    }
+    fly_fleet(*ground_args, false, serve->port ? &serve->server : nullptr, serve->speed);
     exit_code = 0;
   });
 

@@ -69,7 +69,7 @@ void Station::rebuild(std::shared_ptr<const Scenario> scenario) {
   // scripted events are done (or at the scenario's duration), and the operator's events would wait
   // for ever. Scripted and Poisson events still come as the scenario says.
   mission_options.duration = kLiveDuration;
-  mission_ = std::make_unique<sim::Mission>(*scenario, mission_options);
+  mission_ = std::make_unique<sim::Mission>(*scenario, mission_options, options_.fleet ? options_.fleet(*scenario) : nullptr);
   scenario_ = std::move(scenario);
   ++generation_;
   error_.clear();
@@ -319,6 +319,8 @@ HttpReply Station::post_control(const HttpRequest& request) {
     return std::nullopt;
   };
 
+  if ((action == "reset" || action == "load") && options_.fleet)
+    return error_reply(409, action + ": not on a fleet of processes (its UAV processes end with their mission)");
   if (action == "pause" || action == "resume" || action == "reset") {
     if (auto reason = only({})) return error_reply(400, *reason);
     if (action == "reset") {

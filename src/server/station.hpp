@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -34,6 +35,9 @@ struct StationOptions {
   double speed = 1.0;                  // simulated seconds per wall second; 0 = as fast as possible
   bool paused = false;
   sim::CoveragePolicy policy = sim::CoveragePolicy::paper;
+  // Where the Individual Systems are (`eventfleet ground --port`: one process per UAV over DDS); null:
+  // in this process. A fleet of processes flies one mission: reset and load are refused (409).
+  std::function<std::unique_ptr<sim::FleetLink>(const Scenario&)> fleet;
 };
 
 struct HttpRequest {

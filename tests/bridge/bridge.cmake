@@ -1,7 +1,7 @@
 # The bridge's tests (tests/bridge): the messages and `eventfleet fleet` in C++ (test_bridge), and a second
 # DDS vendor's reader of our poses: Fast DDS from Debian (libfastrtps-dev), built here, run by test_bridge.
 # Included from tests/CMakeLists.txt.
-ef_test(bridge ef_bridge)
+ef_test(bridge ef_bridge ef_server)
 find_package(fastrtps REQUIRED)
 find_package(fastcdr REQUIRED)
 add_executable(fastdds_pose_reader ${CMAKE_CURRENT_SOURCE_DIR}/bridge/fastdds/pose_reader.cpp)

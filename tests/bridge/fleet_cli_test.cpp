@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/run_binary.hpp"
+#include "../server/http_client.hpp"
 #include "bridge/dds.hpp"
 #include "bridge/messages.hpp"
 #include "bridge/topics.hpp"
@@ -291,6 +292,53 @@ TEST(FleetCli, UavsHoldThenLandWhenTheGroundFallsSilent) {
   EXPECT_NE(log.find("holding"), std::string::npos) << log;
   EXPECT_NE(log.find("landing"), std::string::npos) << log;
   EXPECT_NE(log.find("uav1: the ground fell silent; held, then landed"), std::string::npos) << log;
+}
+
+TEST(FleetCli, TheGroundStationServesAFleetOfProcesses) {
+  // `eventfleet ground SCENARIO --port P`: the ground station's API on a fleet of UAV processes started by
+  // hand; an event posted to it is served by the processes, reset is refused, SIGINT ends them all.
+  const std::string session = "station_" + std::to_string(::getpid());
+  const int port = 20000 + ::getpid() % 20000;
+  const std::string env = "ROS_DOMAIN_ID=" + std::to_string(100 + (::getpid() + 10) % 100) + " EVENTFLEET_SESSION=" + session +
+                          " EVENTFLEET_HEARTBEAT_PERIOD=2 ";
+  const std::string sc = kSource + "/scenarios/multi-uav.yaml";
+  test::Result ground;
+  std::thread station([&] {
+    ground = test::run_command(env + EVENTFLEET_BINARY + " ground " + sc + " --port " + std::to_string(port) + " --speed 0");
+  });
+  std::string uavs;
+  for (int k = 1; k <= 8; ++k)
+    uavs += env + EVENTFLEET_BINARY + " uav " + sc + " --id uav" + std::to_string(k) + " --session " + session + " & ";
+  ASSERT_EQ(test::run_command("sh -c '" + uavs + "wait' > /dev/null 2>&1 &").status, 0);
+  const auto state = [&] {
+    const auto r = server::test::request(port, "GET", "/api/state");
+    return r.status == 200 ? nlohmann::json::parse(r.body, nullptr, false) : nlohmann::json();
+  };
+  nlohmann::json s;
+  for (int k = 0; k < 600 && !(s.is_object() && s["time"].get<double>() > 1.0); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    s = state();
+  }
+  ASSERT_TRUE(s.is_object()) << "no ground station on port " << port;
+  const auto posted = server::test::request(port, "POST", "/api/events", R"({"position": [10, 10], "uavs": 2})");
+  EXPECT_EQ(posted.status, 201) << posted.body;
+  bool served = false;
+  for (int k = 0; k < 1200 && !served; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    s = state();
+    if (s.is_object())
+      for (const auto& e : s["events"])
+        if (e["source"] == "external" && e["served"].get<bool>()) served = true;
+  }
+  EXPECT_TRUE(served) << s.dump();
+  const auto reset = server::test::request(port, "POST", "/api/control", R"({"action": "reset"})");
+  EXPECT_EQ(reset.status, 409) << reset.body;
+  test::run_command("pkill -INT -f -- '^[^ ]*eventfleet ground .*--port " + std::to_string(port) + "'");
+  station.join();
+  EXPECT_EQ(ground.status, 0) << ground.err;
+  const std::string left = "pgrep -f -- '[-]-session " + session + "$'";
+  for (int k = 0; k < 300 && test::run_command(left).status == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NE(test::run_command(left).status, 0) << "UAV processes still running after the ground ended";
 }
 
 TEST(FleetCli, BadInputIsRefusedWithExitCode2) {
