@@ -55,6 +55,7 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
   const auto joined = collect(0, kJoinTimeout);
   for (std::size_t v = 0; v < joined.size(); ++v) set_mirror(v, joined[v].status);
   ground_beat_ = std::make_unique<Heartbeats>(heartbeat_out_, kGroundSender, heartbeat_);
+  std::fill(heard_.begin(), heard_.end(), SteadyClock::now());  // every UAV said hello just now
 }
 
 RemoteFleet::~RemoteFleet() {
@@ -74,6 +75,13 @@ void RemoteFleet::take_heartbeats() {
     heard_[msg.vehicle] = now;
     beating_[msg.vehicle] = 1;
   });
+}
+
+// How long a member may stay unheard: 3 heartbeat periods; before its first heartbeat has come through
+// (discovery of the heartbeat endpoints may lag on a loaded machine), at least 5 s since it joined.
+std::chrono::nanoseconds RemoteFleet::silence_limit(std::size_t v) const {
+  const std::chrono::nanoseconds beats = kMissedHeartbeats * heartbeat_;
+  return beating_[v] ? beats : std::max<std::chrono::nanoseconds>(beats, std::chrono::seconds(5));
 }
 
 void RemoteFleet::lose(std::size_t v, double t) {
@@ -124,7 +132,7 @@ std::vector<sim::PeriodAccount> RemoteFleet::collect(std::uint64_t period, std::
     // A member whose report is due and whose heartbeats stopped: the period again, without it.
     bool lost = false;
     for (std::size_t v = 0; v < got.size(); ++v)
-      if (members_[v] && !got[v] && beating_[v] && SteadyClock::now() - heard_[v] > kMissedHeartbeats * heartbeat_) {
+      if (members_[v] && !got[v] && SteadyClock::now() - heard_[v] > silence_limit(v)) {
         lose(v, now_time_);
         lost = true;
       }
@@ -157,6 +165,7 @@ void RemoteFleet::restart(std::size_t v, double altitude_z) {
   rejoined_[v] = 0;
   members_[v] = 1;
   beating_[v] = 0;  // judged again from its first heartbeat
+  heard_[v] = SteadyClock::now();
   Vec3 p = mirror(v).state.position;
   p.z() = altitude_z;
   Goal at;

@@ -3,7 +3,8 @@
 // simulated time (and rt/clock), and collects every UAV's Report. Lock-step: the periods follow the
 // simulated clock, not the wall clock, so a run is deterministic per seed and flies the mission of `run`.
 //
-// A UAV whose heartbeats stop for 3 periods (once they have started) while its report is due is unreachable: the period is issued
+// A UAV whose heartbeats stop for 3 periods (5 s if none has come through since it joined) while its report
+// is due is unreachable: the period is issued
 // again without it (a Tick of a higher revision), and to the Group System's side it is a vehicle its
 // watchdog landed (its work is handed on, it gets none). A UAV process that joins again later (a restart)
 // is in service again once the mission restarts it: it is put hovering where the one before it was last
@@ -51,6 +52,7 @@ class RemoteFleet final : public sim::MirroredFleet {
   // Every vehicle's Report of `period` (the joining reports: period 0), in vehicle order.
   std::vector<sim::PeriodAccount> collect(std::uint64_t period, std::chrono::seconds timeout);
   void take_heartbeats();
+  std::chrono::nanoseconds silence_limit(std::size_t v) const;
   void lose(std::size_t v, double t);
   Participant participant_;
   Writer<TickMsg> tick_;
@@ -67,7 +69,7 @@ class RemoteFleet final : public sim::MirroredFleet {
   std::vector<std::uint8_t> members_;   // per vehicle: takes part in the lock-step
   std::vector<std::uint8_t> rejoined_;  // per vehicle: a new process joined, not yet put back in service
   std::vector<std::chrono::steady_clock::time_point> heard_;  // per vehicle: its last heartbeat
-  std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: kPeriodTimeout rules)
+  std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: silence_limit's 5 s)
   int unreachable_count_ = 0, rejoin_count_ = 0;
   std::shared_ptr<FleetStats> stats_;
 };

@@ -16,6 +16,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/foxglove_json.hpp"
+
 namespace ef::commands {
 
 namespace {
@@ -37,28 +39,11 @@ std::string number(double v) {
 }
 
 json time_json(std::uint64_t ns) { return {{"sec", ns / 1000000000u}, {"nsec", ns % 1000000000u}}; }
-json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
+using io::foxglove::colour;
+using io::foxglove::identity_pose;
+using io::foxglove::vec3;
 json vec3(const Vec3& p) { return vec3(p.x(), p.y(), p.z()); }
-json identity_pose(double x, double y, double z) {
-  return {{"position", vec3(x, y, z)}, {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}}};
-}
-json colour(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
-
-// The same qualitative palette as the figures and the ground station, one colour per vehicle index.
-json vehicle_colour(int index, double alpha) {
-  static constexpr std::array<std::array<double, 3>, 10> palette{{{0.12, 0.47, 0.71},
-                                                                   {1.00, 0.50, 0.05},
-                                                                   {0.17, 0.63, 0.17},
-                                                                   {0.84, 0.15, 0.16},
-                                                                   {0.58, 0.40, 0.74},
-                                                                   {0.55, 0.34, 0.29},
-                                                                   {0.89, 0.47, 0.76},
-                                                                   {0.50, 0.50, 0.50},
-                                                                   {0.74, 0.74, 0.13},
-                                                                   {0.09, 0.75, 0.81}}};
-  const auto& c = palette[static_cast<std::size_t>(std::max(index, 0)) % palette.size()];
-  return colour(c[0], c[1], c[2], alpha);
-}
+json vehicle_colour(int index, double alpha) { return io::foxglove::palette_colour(index, alpha); }
 
 // A foxglove.SceneEntity with every primitive list present (Foxglove's 3D panel expects them all).
 json entity(const std::string& id, std::uint64_t ns, json metadata = json::array()) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "io/foxglove_json.hpp"
 #include "server/state_json.hpp"
 #include "server/station.hpp"
 
@@ -17,27 +18,10 @@ json time_json(double seconds) {
   const std::uint64_t ns = foxglove_time_ns(seconds);
   return {{"sec", ns / 1000000000ULL}, {"nsec", ns % 1000000000ULL}};
 }
-json vec3(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
-json identity_pose(double x, double y, double z) {
-  return {{"position", vec3(x, y, z)}, {"orientation", {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}}};
-}
-json colour(double r, double g, double b, double a) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
-
-// A qualitative palette for the owners of the regions (the page uses the same one).
-json owner_colour(int owner, double alpha) {
-  static constexpr std::array<std::array<double, 3>, 10> palette{{{0.12, 0.47, 0.71},
-                                                                   {1.00, 0.50, 0.05},
-                                                                   {0.17, 0.63, 0.17},
-                                                                   {0.84, 0.15, 0.16},
-                                                                   {0.58, 0.40, 0.74},
-                                                                   {0.55, 0.34, 0.29},
-                                                                   {0.89, 0.47, 0.76},
-                                                                   {0.50, 0.50, 0.50},
-                                                                   {0.74, 0.74, 0.13},
-                                                                   {0.09, 0.75, 0.81}}};
-  const auto& c = palette[static_cast<std::size_t>(owner) % palette.size()];
-  return colour(c[0], c[1], c[2], alpha);
-}
+using io::foxglove::colour;
+using io::foxglove::identity_pose;
+using io::foxglove::vec3;
+json owner_colour(int index, double alpha) { return io::foxglove::palette_colour(index, alpha); }
 
 json entity(const std::string& id, double time) {
   return {{"timestamp", time_json(time)}, {"frame_id", "world"}, {"id", id},

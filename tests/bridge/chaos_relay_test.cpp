@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/run_binary.hpp"
+#include "fleet_test_support.hpp"
 #include "bridge/dds.hpp"
 #include "bridge/messages.hpp"
 #include "bridge/topics.hpp"
@@ -29,24 +30,8 @@ namespace {
 
 const std::string kSource = EVENTFLEET_SOURCE_DIR;
 
-// The Debug build under ASan flies many times slower: shorter missions there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-std::string seconds(int release, int sanitized) { return std::to_string(kSanitized ? sanitized : release); }
 
 
-nlohmann::json without_timings(nlohmann::json j) {
-  if (j.is_object()) {
-    for (const char* key : {"seconds", "real_time_factor", "wall_seconds"}) j.erase(key);
-    for (auto& [key, value] : j.items()) value = without_timings(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) value = without_timings(value);
-  }
-  return j;
-}
 
 // A copy of a message, to send again later (the loaned sample is gone by then).
 struct Copy {
@@ -67,12 +52,7 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
   const std::string session = "chaos_" + std::to_string(::getpid());
   const std::string domain = std::to_string(100 + (::getpid() + 75) % 100);
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
-  ::setenv("CYCLONEDDS_URI",
-           "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-           "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-           "<MaxAutoParticipantIndex>200</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-           "</Discovery></Domain></CycloneDDS>",
-           1);
+  test::keep_to_this_host();
   const std::string partition = bridge::session_partition(session);
   const std::size_t fleet_size = 8;
   bridge::Participant participant(bridge::ros_domain_id());
@@ -154,19 +134,19 @@ TEST(ChaosRelay, DuplicatedAndLateMessagesLeaveTheMissionUnchanged) {
   });
 
   const std::string sc = kSource + "/scenarios/multi-uav.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(40, 15));
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + test::seconds(40, 15));
   const auto fleet = test::run_command("EVENTFLEET_SESSION=" + session + " EVENTFLEET_HEARTBEAT_PERIOD=2 " +
-                                       EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(40, 15));
+                                       EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + test::seconds(40, 15));
   done = true;
   chaos.join();
   ASSERT_EQ(run.status, 0) << run.err;
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   // The relay heard the fleet: every period's Tick, eight Neighbours and eight Reports, and sent them again.
-  const long periods = (kSanitized ? 15 : 40) * 100;
+  const long periods = (test::kSanitized ? 15 : 40) * 100;
   EXPECT_GT(ticks.load(), periods * 9 / 10);
   EXPECT_GT(neighbours.load(), periods * 8 * 9 / 10);
   EXPECT_GT(reports.load(), periods * 8 * 9 / 10);
   EXPECT_EQ(duplicated.load(), ticks.load() + neighbours.load() + reports.load());
   EXPECT_GT(late.load(), duplicated.load() - 10);
-  EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+  EXPECT_EQ(test::without_timings(nlohmann::json::parse(run.out)).dump(), test::without_timings(nlohmann::json::parse(fleet.out)).dump());
 }

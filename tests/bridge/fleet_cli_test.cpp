@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli/run_binary.hpp"
+#include "fleet_test_support.hpp"
 #include "../server/http_client.hpp"
 #include "bridge/dds.hpp"
 #include "bridge/messages.hpp"
@@ -32,13 +33,6 @@ namespace {
 
 const std::string kSource = EVENTFLEET_SOURCE_DIR;
 
-// The Debug build under ASan flies many times slower: shorter missions there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-std::string seconds(int release, int sanitized) { return std::to_string(kSanitized ? sanitized : release); }
 
 
 // The tests that compare a fleet with `run` give the UAVs 6 s (3 heartbeats of 2 s) before one counts as
@@ -48,16 +42,6 @@ std::string domain_env() {
   return "ROS_DOMAIN_ID=" + std::to_string(100 + ::getpid() % 100) + " EVENTFLEET_HEARTBEAT_PERIOD=2 ";
 }
 
-// The document without the keys that time the run (they differ from run to run of the same mission).
-nlohmann::json without_timings(nlohmann::json j) {
-  if (j.is_object()) {
-    for (const char* key : {"seconds", "real_time_factor", "wall_seconds"}) j.erase(key);
-    for (auto& [key, value] : j.items()) value = without_timings(value);
-  } else if (j.is_array()) {
-    for (auto& value : j) value = without_timings(value);
-  }
-  return j;
-}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -66,15 +50,6 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// This process's DDS: the same host-only configuration the fleet's processes take (app/fleet.cpp).
-void keep_to_this_host() {
-  ::setenv("CYCLONEDDS_URI",
-           "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-           "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-           "<MaxAutoParticipantIndex>200</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-           "</Discovery></Domain></CycloneDDS>",
-           1);
-}
 
 }  // namespace
 
@@ -82,14 +57,14 @@ TEST(FleetCli, ProcessesOnDdsFlyTheMissionOfRunToTheLastDigit) {
   const fs::path dir = fs::temp_directory_path() / ("eventfleet-fleet-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string sc = kSource + "/scenarios/multi-uav.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(90, 40) + " --out " + (dir / "run").string());
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + test::seconds(90, 40) + " --out " + (dir / "run").string());
   ASSERT_EQ(run.status, 0) << run.err;
   const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc +
-                                       " --json --quiet --duration " + seconds(90, 40) + " --out " + (dir / "fleet").string());
+                                       " --json --quiet --duration " + test::seconds(90, 40) + " --out " + (dir / "fleet").string());
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   const auto a = nlohmann::json::parse(run.out), b = nlohmann::json::parse(fleet.out);
   EXPECT_GE(a["summary"]["generated"].get<int>(), 1);
-  EXPECT_EQ(without_timings(a).dump(), without_timings(b).dump());
+  EXPECT_EQ(test::without_timings(a).dump(), test::without_timings(b).dump());
   const std::string ta = slurp(dir / "run" / "trajectory.csv"), tb = slurp(dir / "fleet" / "trajectory.csv");
   EXPECT_GT(ta.size(), 100000u);
   EXPECT_TRUE(ta == tb) << "trajectory.csv differs";
@@ -98,29 +73,29 @@ TEST(FleetCli, ProcessesOnDdsFlyTheMissionOfRunToTheLastDigit) {
 
 TEST(FleetCli, AMissionAmongWallsIsTheSameOverDds) {
   const std::string sc = kSource + "/scenarios/fleet20-obstacles.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(25, 10));
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + test::seconds(25, 10));
   ASSERT_EQ(run.status, 0) << run.err;
-  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(25, 10));
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + test::seconds(25, 10));
   ASSERT_EQ(fleet.status, 0) << fleet.err;
-  EXPECT_EQ(without_timings(nlohmann::json::parse(run.out)).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+  EXPECT_EQ(test::without_timings(nlohmann::json::parse(run.out)).dump(), test::without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
 
 TEST(FleetCli, ThirtyTwoUavProcessesRunOnOneHost) {
   // 33 participants: past Cyclone's default MaxAutoParticipantIndex (9), which app/fleet.cpp raises.
   const std::string sc = kSource + "/tests/scenarios/fleet32.yaml";
-  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + seconds(8, 4));
+  const auto run = test::run_eventfleet("run " + sc + " --json --quiet --duration " + test::seconds(8, 4));
   ASSERT_EQ(run.status, 0) << run.err;
-  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + seconds(8, 4));
+  const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet --duration " + test::seconds(8, 4));
   ASSERT_EQ(fleet.status, 0) << fleet.err;
   const auto a = nlohmann::json::parse(run.out);
   EXPECT_EQ(a["fleet"].get<int>(), 32);
-  EXPECT_EQ(without_timings(a).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+  EXPECT_EQ(test::without_timings(a).dump(), test::without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
 
 TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
   // A link lost for 20 s and one for good, a dead rotor, a UAV that lands: commands over the wire.
   const std::string sc = kSource + "/tests/scenarios/faults/node-fleet-failures.yaml";
-  const std::string duration = " --duration " + seconds(150, 90);
+  const std::string duration = " --duration " + test::seconds(150, 90);
   const auto run = test::run_eventfleet("run " + sc + " --json --quiet" + duration);
   ASSERT_EQ(run.status, 0) << run.err;
   const auto fleet = test::run_command(domain_env() + EVENTFLEET_BINARY + " fleet " + sc + " --json --quiet" + duration);
@@ -128,7 +103,7 @@ TEST(FleetCli, FailuresAreHandledOverDdsAsInOneProcess) {
   const auto a = nlohmann::json::parse(run.out);
   EXPECT_GE(a["summary"]["supervisor"]["landings"].get<int>(), 1) << a["summary"];
   EXPECT_GE(a["summary"]["supervisor"]["cuts"].get<int>(), 1) << a["summary"];
-  EXPECT_EQ(without_timings(a).dump(), without_timings(nlohmann::json::parse(fleet.out)).dump());
+  EXPECT_EQ(test::without_timings(a).dump(), test::without_timings(nlohmann::json::parse(fleet.out)).dump());
 }
 
 TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
@@ -136,7 +111,7 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
   ::setenv("EVENTFLEET_HEARTBEAT_PERIOD", "2", 1);
   // The same host-only configuration the fleet's processes take (app/fleet.cpp).
-  keep_to_this_host();
+  test::keep_to_this_host();
   bridge::Participant participant(bridge::ros_domain_id());
   bridge::Reader<bridge::PoseStampedMsg> poses(participant, &geometry_msgs_msg_dds__PoseStamped__desc,
                                                bridge::pose_topic("uav1"), bridge::QosProfile::sensor_data);
@@ -144,7 +119,7 @@ TEST(FleetCli, APlainDdsReaderSeesThePosesAsRos2PoseStamped) {
   std::string err;
   std::thread fleet([&] {
     const auto r = test::run_command(std::string(EVENTFLEET_BINARY) + " fleet " + kSource +
-                                     "/scenarios/multi-uav.yaml --json --quiet --duration " + seconds(30, 25));
+                                     "/scenarios/multi-uav.yaml --json --quiet --duration " + test::seconds(30, 25));
     err = r.err;
     status = r.status;
   });
@@ -239,7 +214,7 @@ TEST(FleetCli, AFastDdsReaderDecodesThePosesAsRos2PoseStamped) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const auto fleet = test::run_command("ROS_DOMAIN_ID=" + domain + " EVENTFLEET_HEARTBEAT_PERIOD=2 " + EVENTFLEET_BINARY +
                                        " fleet " + kSource + "/scenarios/multi-uav.yaml --json --quiet --duration " +
-                                       seconds(30, 10));
+                                       test::seconds(30, 10));
   read.join();
   EXPECT_EQ(fleet.status, 0) << fleet.err;
   EXPECT_EQ(reader.status, 0) << reader.out << reader.err;
@@ -250,7 +225,7 @@ TEST(FleetCli, UavsHoldThenLandWhenTheGroundFallsSilent) {
   const std::string session = "silent_" + std::to_string(::getpid());
   const std::string domain = std::to_string(100 + (::getpid() + 40) % 100);
   ::setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
-  keep_to_this_host();
+  test::keep_to_this_host();
   bridge::Participant participant(bridge::ros_domain_id());
   bridge::Reader<bridge::PoseStampedMsg> poses(participant, &geometry_msgs_msg_dds__PoseStamped__desc,
                                                bridge::pose_topic("uav1"), bridge::QosProfile::sensor_data);
