@@ -92,6 +92,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
   const auto join_deadline = SteadyClock::now() + kJoinTimeout;
   std::vector<std::uint8_t> present(fleet);
   std::vector<NeighbourMsg> early;  // Neighbour messages of a period taken while joining
+  std::uint64_t early_period = 0;
   auto next_presence = SteadyClock::now();
   auto next_late_hello = SteadyClock::now();
   const auto say_hello = [&] {
@@ -124,8 +125,14 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
         }
         from_neighbours.take([&](const NeighbourMsg& msg) {
           if (msg.vehicle < fleet) present[msg.vehicle] = 1;
-          // A faster UAV's message of the first period, before this one has its Tick: kept for it.
-          if (msg.period != 0) early.push_back(msg);
+          // A faster UAV's message of the period this one is about to join, before it has its Tick: kept
+          // for it (the latest period's only: a restarted process waits while the others fly on).
+          if (msg.period == 0 || msg.period < early_period) return;
+          if (msg.period > early_period) {
+            early.clear();
+            early_period = msg.period;
+          }
+          early.push_back(msg);
         });
         if (now > join_deadline)
           throw BridgeError(fmt::format("{}: not in a mission {} s after starting (is the ground process running?)", id,
