@@ -218,7 +218,8 @@ void add_fleet_commands(CLI::App& root, int& exit_code) {
     bridge::UavProcessOptions options;
     options.domain = bridge::ros_domain_id();
     options.session = uav_args->session;
-    bridge::run_uav_process(scenario, uav_args->id, options);
+    const auto periods = bridge::run_uav_process(scenario, uav_args->id, options);
+    std::cerr << "uav " << uav_args->id << ": " << periods << " control periods flown\n";
     exit_code = 0;
   });
 }

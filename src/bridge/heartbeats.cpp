@@ -1,15 +1,16 @@
 // Heartbeats on wall time (heartbeats.hpp).
 #include "bridge/heartbeats.hpp"
 
-#include <random>
+#include <algorithm>
 
 namespace ef::bridge {
 
-Heartbeats::Heartbeats(Writer<HeartbeatMsg>& writer, std::uint32_t sender, std::chrono::nanoseconds period)
-    : thread_([this, &writer, sender, period] {
+Heartbeats::Heartbeats(Writer<HeartbeatMsg>& writer, std::uint32_t sender, std::uint64_t incarnation,
+                       std::chrono::nanoseconds period)
+    : thread_([this, &writer, sender, incarnation, period] {
         HeartbeatMsg msg{};
         msg.vehicle = sender;
-        msg.incarnation = std::random_device{}();
+        msg.incarnation = incarnation;
         while (!stop_.load()) {
           msg.period = finished_.load();
           try {

@@ -19,7 +19,8 @@ inline constexpr std::uint32_t kGroundSender = 0xFFFFFFFFu;
 
 class Heartbeats {
  public:
-  Heartbeats(Writer<HeartbeatMsg>& writer, std::uint32_t sender, std::chrono::nanoseconds period);
+  // `incarnation`: the process's (its hello and its reports carry the same).
+  Heartbeats(Writer<HeartbeatMsg>& writer, std::uint32_t sender, std::uint64_t incarnation, std::chrono::nanoseconds period);
   ~Heartbeats();
   Heartbeats(const Heartbeats&) = delete;
   Heartbeats& operator=(const Heartbeats&) = delete;

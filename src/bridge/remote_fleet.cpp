@@ -48,13 +48,15 @@ RemoteFleet::RemoteFleet(const Scenario& sc, std::uint32_t domain, const std::st
       members_(size(), 1),
       rejoined_(size(), 0),
       heard_(size(), SteadyClock::now()),
+      incarnation_(size(), 0),
+      rejoined_incarnation_(size(), 0),
       beating_(size(), 0),
       stats_(std::move(stats)) {
   // Each UAV process says hello (a Report of period 0: its status before the first period) to the ground's
   // probes (Ticks of period 0) once it hears every other UAV (uav_process.cpp).
   const auto joined = collect(0, kJoinTimeout);
   for (std::size_t v = 0; v < joined.size(); ++v) set_mirror(v, joined[v].status);
-  ground_beat_ = std::make_unique<Heartbeats>(heartbeat_out_, kGroundSender, heartbeat_);
+  ground_beat_ = std::make_unique<Heartbeats>(heartbeat_out_, kGroundSender, 0, heartbeat_);
   std::fill(heard_.begin(), heard_.end(), SteadyClock::now());  // every UAV said hello just now
 }
 
@@ -71,7 +73,8 @@ RemoteFleet::~RemoteFleet() {
 void RemoteFleet::take_heartbeats() {
   const auto now = SteadyClock::now();
   heartbeats_.take([&](const HeartbeatMsg& msg) {
-    if (msg.vehicle >= heard_.size()) return;
+    // Only the member's own process counts: a new one for the same vehicle (a restart) beats too.
+    if (msg.vehicle >= heard_.size() || msg.incarnation != incarnation_[msg.vehicle]) return;
     heard_[msg.vehicle] = now;
     beating_[msg.vehicle] = 1;
   });
@@ -114,17 +117,23 @@ std::vector<sim::PeriodAccount> RemoteFleet::collect(std::uint64_t period, std::
     }
     reports_.wait(std::min<SteadyClock::duration>(deadline - now, period == 0 ? std::chrono::milliseconds(50) : heartbeat_));
     reports_.take([&](const ReportMsg& msg) {
-      if (msg.vehicle >= got.size()) return;  // not a vehicle of this fleet
+      if (msg.vehicle >= got.size() || msg.incarnation == 0) return;  // not a vehicle of this fleet's processes
       const std::size_t v = msg.vehicle;
       // A new process for a vehicle out of the lock-step (its hello, period 0): it joins again.
       if (msg.period == 0 && period > 0 && !members_[v] && !rejoined_[v]) {
         rejoined_[v] = 1;
+        rejoined_incarnation_[v] = msg.incarnation;
         ++rejoin_count_;
         std::cerr << fmt::format("fleet: {} joined again; in service once it is clear to take off\n", id(v));
         return;
       }
       // Late or duplicated reports (another period's, or a member's second) are ignored.
       if (msg.period != period || !members_[v] || got[v]) return;
+      if (period == 0) {
+        incarnation_[v] = msg.incarnation;  // its hello
+      } else if (msg.incarnation != incarnation_[v]) {
+        return;  // not the member's process
+      }
       got[v] = account_of(msg);
     });
     if (period == 0) continue;  // joining: every vehicle is waited for
@@ -164,6 +173,7 @@ void RemoteFleet::restart(std::size_t v, double altitude_z) {
   // the next period on.
   rejoined_[v] = 0;
   members_[v] = 1;
+  incarnation_[v] = rejoined_incarnation_[v];
   beating_[v] = 0;  // judged again from its first heartbeat
   heard_[v] = SteadyClock::now();
   Vec3 p = mirror(v).state.position;

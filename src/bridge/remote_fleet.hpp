@@ -69,6 +69,8 @@ class RemoteFleet final : public sim::MirroredFleet {
   std::vector<std::uint8_t> members_;   // per vehicle: takes part in the lock-step
   std::vector<std::uint8_t> rejoined_;  // per vehicle: a new process joined, not yet put back in service
   std::vector<std::chrono::steady_clock::time_point> heard_;  // per vehicle: its last heartbeat
+  std::vector<std::uint64_t> incarnation_;           // per vehicle: of the member's process (its hello's)
+  std::vector<std::uint64_t> rejoined_incarnation_;  // per vehicle: of a new process waiting to fly
   std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: silence_limit's 5 s)
   int unreachable_count_ = 0, rejoin_count_ = 0;
   std::shared_ptr<FleetStats> stats_;

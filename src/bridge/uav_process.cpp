@@ -7,6 +7,9 @@
 #include <chrono>
 #include <optional>
 #include <random>
+
+#include <unistd.h>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -76,7 +79,12 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
 
   Reader<HeartbeatMsg> ground_beats(participant, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic,
                                     QosProfile::heartbeat, partition);
-  Heartbeats heartbeats(heartbeat_writer, static_cast<std::uint32_t>(vehicle), beat);
+  // This process's incarnation: its heartbeats, hello and reports carry it, so that the ground tells it
+  // from a process that ran for the same vehicle before (or runs after).
+  const std::uint64_t drawn = (static_cast<std::uint64_t>(std::random_device{}()) << 32) ^ std::random_device{}() ^
+                              static_cast<std::uint64_t>(::getpid());
+  const std::uint64_t incarnation = drawn | 1u;  // never 0: "none" to the ground
+  Heartbeats heartbeats(heartbeat_writer, static_cast<std::uint32_t>(vehicle), incarnation, beat);
   // Its watchdog on the ground: it holds after hearing nothing for hold_after, and lands after land_after
   // (0.5 s and 2 s, or longer where the heartbeat period is long).
   const std::chrono::nanoseconds hold_after = std::max<std::chrono::nanoseconds>(std::chrono::milliseconds(500), 2 * beat);
@@ -98,11 +106,12 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
   const auto say_hello = [&] {
     sim::PeriodAccount hello;
     hello.status = node.status();
-    const ReportOut joined(0, vehicle, hello);
+    ReportOut joined(0, vehicle, hello);
+    joined.msg.incarnation = incarnation;
     reports.write(joined.msg);
   };
 
-  std::uint64_t period = 0;
+  std::uint64_t period = 0, flown = 0;
   std::vector<avoidance::NeighbourMessage> flying;
   std::vector<std::uint8_t> heard(fleet), member(fleet);
   for (;;) {
@@ -170,7 +179,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
         for (std::size_t v = 0; v < fleet; ++v) member[v] = is_member(msg, v) ? 1 : 0;
       });
     }
-    if (end) return period;
+    if (end) return flown;
     for (const auto& c : commands) node.apply(c);
     const auto mine = node.begin_period();
     to_neighbours.write(neighbour_msg(period, vehicle, mine));
@@ -210,8 +219,10 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
     // Only the members' messages count (one taken out may have spoken first).
     std::erase_if(flying, [&](const avoidance::NeighbourMessage& m) { return !member[static_cast<std::size_t>(m.id)]; });
     const sim::PeriodAccount account = node.finish_period(*time, flying, sim::kStepsPerControlPeriod);
-    const ReportOut report(period, vehicle, account);
+    ReportOut report(period, vehicle, account);
+    report.msg.incarnation = incarnation;
     reports.write(report.msg);
+    ++flown;
     heartbeats.finished(period);
     pose.write(pose_msg(account.status.state, account.status.state.time));
   }

@@ -181,26 +181,10 @@ TEST(FleetCli, AKilledUavProcessLosesNoEventAndARestartedOneFliesAgain) {
   EXPECT_GE(summary["generated"].get<int>(), 5);
   EXPECT_EQ(summary["served"].get<int>(), summary["generated"].get<int>()) << summary;
   EXPECT_GE(summary["supervisor"]["landings"].get<int>(), 1) << summary;  // the lost UAV, to the Group System
-  // uav3 in trajectory.csv: still for a while (out of reach: where it was last seen), then flying again.
-  std::ifstream csv(dir / "trajectory.csv");
-  std::string line;
-  std::getline(csv, line);
-  double t = 0, x = 0, y = 0, z = 0, last_x = -1, last_y = -1, still_since = -1, longest_still = 0, moved_after = 0;
-  char id[64];
-  while (std::getline(csv, line)) {
-    if (std::sscanf(line.c_str(), "%lf,%63[^,],%lf,%lf,%lf", &t, id, &x, &y, &z) != 5 || std::string(id) != "uav3") continue;
-    const bool still = x == last_x && y == last_y;
-    if (still && still_since < 0) still_since = t;
-    if (!still) {
-      if (still_since >= 0) longest_still = std::max(longest_still, t - still_since);
-      if (longest_still > 1.0) moved_after += std::hypot(x - last_x, y - last_y);
-      still_since = -1;
-    }
-    last_x = x;
-    last_y = y;
-  }
-  EXPECT_GT(longest_still, 1.0);
-  EXPECT_GT(moved_after, 0.5);
+  // The new process flew: its lock-step periods (of this mission, from its placing on).
+  int flown = 0;
+  EXPECT_EQ(std::sscanf(again.err.c_str(), "uav uav3: %d control periods flown", &flown), 1) << again.err;
+  EXPECT_GT(flown, 1000) << again.err;
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,7 @@
 # One UAV's account of one control period to the ground process.
 uint64 period
 uint32 vehicle
+uint64 incarnation
 GoalOutcome[] goals
 bool flying
 bool changed
