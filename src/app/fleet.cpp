@@ -32,6 +32,7 @@
 #include "bridge/remote_fleet.hpp"
 #include "bridge/uav_process.hpp"
 #include "core/error.hpp"
+#include "scenario/crazyflies_file.hpp"
 #include "scenario/load_scenario.hpp"
 #include "server/station.hpp"
 #include "server/web_server.hpp"
@@ -126,9 +127,41 @@ void serve_fleet(const RunArgs& args, const server::ServerOptions& server_option
   station.stop();
 }
 
-void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* serve = nullptr, double speed = 1.0) {
+// The vehicle backend of `fleet` and `uav` (docs/fleet.md): the simulated vehicle, or Crazyflies behind
+// Crazyswarm2's server, named in its crazyflies.yaml.
+struct BackendArgs {
+  std::string backend = "sim";
+  std::string crazyflies;
+  bool crazyswarm2() const { return backend == "crazyswarm2"; }
+};
+
+void add_backend_options(CLI::App* sub, BackendArgs& b) {
+  sub->add_option("--backend", b.backend,
+                  "the vehicles: sim (simulated, the default) or crazyswarm2 (Crazyflies through Crazyswarm2's server)")
+      ->check(CLI::IsMember({"sim", "crazyswarm2"}));
+  sub->add_option("--crazyflies", b.crazyflies, "with --backend crazyswarm2: Crazyswarm2's crazyflies.yaml (which Crazyflie flies which vehicle)");
+}
+
+// The Crazyflies file read and checked against the fleet (every vehicle has one), or none for `sim`.
+std::optional<CrazyfliesFile> crazyflies_for(const BackendArgs& b, const Scenario& sc) {
+  if (!b.crazyswarm2()) {
+    if (!b.crazyflies.empty()) throw InputError("--crazyflies: only with --backend crazyswarm2");
+    return std::nullopt;
+  }
+  if (b.crazyflies.empty()) throw InputError("--backend crazyswarm2: needs --crazyflies FILE (Crazyswarm2's crazyflies.yaml)");
+  CrazyfliesFile file = load_crazyflies(b.crazyflies);
+  for (std::size_t v = 0; v < sc.vehicles.size(); ++v) (void)file.for_vehicle(sc, v);
+  if (file.pose_frequency && *file.pose_frequency < 50.0)
+    std::cerr << fmt::format("{}: /<cf>/pose at {} Hz: the avoidance flies on poses that old; 100 Hz is best "
+                             "(all.firmware_logging.default_topics.pose.frequency)\n", b.crazyflies, *file.pose_frequency);
+  return file;
+}
+
+void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* serve = nullptr, double speed = 0.0,
+               const BackendArgs& backend = {}) {
   if (args.scenario.empty()) throw InputError("SCENARIO: `fleet` and `ground` need a scenario file");
   const Scenario scenario = load_scenario(args.scenario);
+  (void)crazyflies_for(backend, scenario);
   keep_to_this_host();
   const std::uint32_t domain = bridge::ros_domain_id();
   // The fleet's session (its DDS partition): EVENTFLEET_SESSION, or a new one for `fleet`, none for `ground`.
@@ -140,6 +173,7 @@ void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* ser
     const std::string self = "/proc/self/exe";
     for (const auto& v : scenario.vehicles) {
       std::vector<std::string> argv{"eventfleet", "uav", args.scenario, "--id", v.id, "--session", session};
+      if (backend.crazyswarm2()) argv.insert(argv.end(), {"--backend", "crazyswarm2", "--crazyflies", backend.crazyflies});
       std::vector<char*> cargv;
       for (auto& a : argv) cargv.push_back(a.data());
       cargv.push_back(nullptr);
@@ -155,7 +189,11 @@ void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* ser
     return;
   }
   auto stats = std::make_shared<bridge::FleetStats>();
-  run_and_print(args, [&](const Scenario& sc) { return std::make_unique<bridge::RemoteFleet>(sc, domain, session, stats); });
+  run_and_print(args, [&](const Scenario& sc) {
+    auto remote = std::make_unique<bridge::RemoteFleet>(sc, domain, session, stats);
+    remote->pace(speed);
+    return remote;
+  });
   if (!args.quiet) print_stats(*stats);
   if (spawn) {
     const auto failed = children.wait_all(names);
@@ -171,12 +209,15 @@ void fly_fleet(const RunArgs& args, bool spawn, const server::ServerOptions* ser
 
 void add_fleet_commands(CLI::App& root, int& exit_code) {
   auto fleet_args = std::make_shared<RunArgs>();
+  auto fleet_backend = std::make_shared<BackendArgs>();
   auto* fleet = root.add_subcommand(
       "fleet", "the mission of `run` as processes on DDS: this one the Group System, one per UAV (started here)");
   fleet->add_option("scenario", fleet_args->scenario, "scenario file")->required();
   add_run_options(fleet, *fleet_args);
-  fleet->callback([fleet_args, &exit_code] {
-    fly_fleet(*fleet_args, true);
+  add_backend_options(fleet, *fleet_backend);
+  fleet->callback([fleet_args, fleet_backend, &exit_code] {
+    // Real vehicles fly on wall time: the lock-step is paced at one simulated second a second.
+    fly_fleet(*fleet_args, true, nullptr, fleet_backend->crazyswarm2() ? 1.0 : 0.0, *fleet_backend);
     exit_code = 0;
   });
 
@@ -184,7 +225,7 @@ void add_fleet_commands(CLI::App& root, int& exit_code) {
   struct GroundServe {
     std::optional<int> port;
     server::ServerOptions server;
-    double speed = 1.0;
+    std::optional<double> speed;
   };
   auto serve = std::make_shared<GroundServe>();
   auto* ground = root.add_subcommand(
@@ -194,28 +235,38 @@ void add_fleet_commands(CLI::App& root, int& exit_code) {
   ground->add_option("--port", serve->port, "serve the ground station's API and page on this port (as `serve`), live");
   ground->add_option("--host", serve->server.host, "with --port: the address to bind (non-loopback needs --token)");
   ground->add_option("--token", serve->server.token, "with --port: the secret every request must carry");
-  ground->add_option("--speed", serve->speed, "with --port: simulated seconds per second (1, 2, 5, 10; 0: as fast as possible)");
+  ground->add_option("--speed", serve->speed,
+                     "simulated seconds per wall second: with --port 1, 2, 5 or 10 (default 1); without, any (default 0: as "
+                     "fast as the UAVs answer; 1: wall time, for real vehicles)");
   ground->callback([ground_args, serve, &exit_code] {
     if (serve->port) {
       if (*serve->port < 0 || *serve->port > 65535) throw InputError("--port: not a TCP port (0-65535)");
       serve->server.port = *serve->port;
     }
-    fly_fleet(*ground_args, false, serve->port ? &serve->server : nullptr, serve->speed);
+    const double speed = serve->speed.value_or(serve->port ? 1.0 : 0.0);
+    if (!std::isfinite(speed) || speed < 0.0) throw InputError("--speed: must be a finite number >= 0");
+    fly_fleet(*ground_args, false, serve->port ? &serve->server : nullptr, speed);
     exit_code = 0;
   });
 
   struct UavArgs {
     std::string scenario, id, session;
+    BackendArgs backend;
   };
   auto uav_args = std::make_shared<UavArgs>();
   auto* uav = root.add_subcommand("uav", "one UAV's process of a fleet on DDS: its Individual System and vehicle");
   uav->add_option("scenario", uav_args->scenario, "scenario file")->required();
   uav->add_option("--id", uav_args->id, "the vehicle's id in the scenario's fleet")->required();
   uav->add_option("--session", uav_args->session, "the fleet's session (its DDS partition; `fleet` sets it)");
+  add_backend_options(uav, uav_args->backend);
   uav->callback([uav_args, &exit_code] {
     const Scenario scenario = load_scenario(uav_args->scenario);
+    const int index = scenario.vehicle_index(uav_args->id);
+    if (index < 0) throw InputError(fmt::format("--id: no vehicle '{}' in the scenario's fleet", uav_args->id));
+    const auto crazyflies = crazyflies_for(uav_args->backend, scenario);
     keep_to_this_host();
     bridge::UavProcessOptions options;
+    if (crazyflies) options.crazyflie = crazyflies->for_vehicle(scenario, static_cast<std::size_t>(index)).name;
     options.domain = bridge::ros_domain_id();
     options.session = uav_args->session;
     const auto periods = bridge::run_uav_process(scenario, uav_args->id, options);

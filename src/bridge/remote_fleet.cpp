@@ -192,6 +192,11 @@ void RemoteFleet::restart(std::size_t v, double altitude_z) {
 }
 
 std::vector<sim::PeriodAccount> RemoteFleet::exchange(double t, const std::vector<sim::VehicleCommand>& commands) {
+  if (pace_ > 0.0) {
+    const auto at = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(t / pace_));
+    if (!pace_origin_) pace_origin_ = SteadyClock::now() - at;
+    std::this_thread::sleep_until(*pace_origin_ + at);
+  }
   ++period_;
   revision_ = 0;
   now_time_ = t;

@@ -11,7 +11,9 @@
 // seen, and flies on as a free UAV.
 #pragma once
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bridge/dds.hpp"
@@ -37,6 +39,9 @@ class RemoteFleet final : public sim::MirroredFleet {
   // `stats` (may be null) collects the lock-step's wall-clock figures.
   RemoteFleet(const Scenario& scenario, std::uint32_t domain, const std::string& session,
               std::shared_ptr<FleetStats> stats = nullptr);
+  // Paced on the wall clock: period k starts no earlier than k periods' simulated time / `speed` after the
+  // first (speed 1: wall time, as on hardware, `ground --speed 1`); 0: as fast as the UAVs answer.
+  void pace(double speed) { pace_ = speed; }
   // Tells the UAV processes that the mission is over.
   ~RemoteFleet() override;
 
@@ -74,6 +79,8 @@ class RemoteFleet final : public sim::MirroredFleet {
   std::vector<std::uint8_t> beating_;  // per vehicle: heard since it joined (before: silence_limit's 5 s)
   int unreachable_count_ = 0, rejoin_count_ = 0;
   std::shared_ptr<FleetStats> stats_;
+  double pace_ = 0.0;
+  std::optional<std::chrono::steady_clock::time_point> pace_origin_;  // wall time of simulated time 0
 };
 
 }  // namespace ef::bridge

@@ -15,11 +15,13 @@
 
 #include <fmt/format.h>
 
+#include "bridge/crazyflie_link.hpp"
 #include "bridge/dds.hpp"
 #include "bridge/heartbeats.hpp"
 #include "bridge/messages.hpp"
 #include "bridge/topics.hpp"
 #include "core/error.hpp"
+#include "core/frame.hpp"
 #include "sim/local_fleet.hpp"
 #include "sim/vehicle_node.hpp"
 
@@ -28,10 +30,33 @@ namespace ef::bridge {
 namespace {
 using SteadyClock = std::chrono::steady_clock;
 
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The vehicle's side of a period: a Crazyflie's newest pose before it (the last one again when none came:
+// the state is as old as the last measurement), and the set-point after it.
+struct VehicleSide {
+  std::optional<CrazyflieLink>& cf;
+  std::optional<PoseSample> last;
+  void before(sim::VehicleNode& node, const std::string& id, double t) {
+    if (!cf) return;
+    if (auto p = cf->latest()) last = p;
+    else if (SteadyClock::now() - cf->heard() > kPoseSilence)
+      throw BridgeError(fmt::format("{}: no pose from the Crazyflie {} for {} ms: its process ends", id, cf->name(),
+                                    kPoseSilence.count()));
+    if (last) node.observe(last->position, last->attitude, last->stamp, t);
+  }
+  void after(const sim::VehicleNode& node) {
+    if (cf && node.external_command()) cf->send(*node.external_command(), wall_seconds());
+  }
+};
+
 // The ground fell silent (no Tick and no heartbeat of its own): the lock-step is over for this UAV. It holds
 // where it is, lands once the silence has lasted land_after, flying on wall time (one control period every
 // 10 ms) and publishing its pose, and ends once it is down.
-[[noreturn]] void fail_safe(sim::VehicleNode& node, Writer<PoseStampedMsg>& pose, const std::string& id, double t,
+template <class PublishPose>
+[[noreturn]] void fail_safe(sim::VehicleNode& node, VehicleSide& side, PublishPose&& publish, const std::string& id, double t,
                             SteadyClock::time_point last_heard, std::chrono::nanoseconds land_after) {
   const auto since = [&] { return std::chrono::duration<double>(SteadyClock::now() - last_heard).count(); };
   std::cerr << fmt::format("{}: nothing from the ground for {:.2f} s: holding\n", id, since());
@@ -44,11 +69,38 @@ using SteadyClock = std::chrono::steady_clock;
       node.apply(sim::VehicleCommand{sim::VehicleCommand::Kind::land, static_cast<int>(node.vehicle()), Goal{}, 0.0, 0, true});
       landing = true;
     }
+    side.before(node, id, t);
     const sim::PeriodAccount account = node.fly_alone(t, sim::kStepsPerControlPeriod);
+    side.after(node);
     t += sim::kStepsPerControlPeriod * control::FlightStack::step_seconds;
-    pose.write(pose_msg(account.status.state, account.status.state.time));
+    publish(account.status.state);
     if (landing && !account.status.airborne)
       throw BridgeError(fmt::format("{}: the ground fell silent; held, then landed", id));
+    next += std::chrono::milliseconds(10);
+    std::this_thread::sleep_until(next);
+  }
+}
+
+// The mission is over: a Crazyflie is landed where it is before its set-points stop (without them its
+// firmware's watchdog would stop its motors in the air), flying on wall time as fail_safe does.
+template <class PublishPose>
+void land_at_end(sim::VehicleNode& node, VehicleSide& side, PublishPose&& publish, const std::string& id, double t) {
+  if (!side.cf || !node.status().airborne) return;
+  std::cerr << fmt::format("{}: the mission is over: landing the Crazyflie {}\n", id, side.cf->name());
+  node.apply(sim::VehicleCommand{sim::VehicleCommand::Kind::land, static_cast<int>(node.vehicle()), Goal{}, 0.0, 0, true});
+  const double height = node.status().state.position.z();
+  const auto deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(height / individual::ExternalVehicle::landing_speed + 5.0));
+  auto next = SteadyClock::now();
+  while (node.status().airborne) {
+    if (SteadyClock::now() > deadline)
+      throw BridgeError(fmt::format("{}: the Crazyflie {} was not down {:.0f} s after the mission's end", id,
+                                    side.cf->name(), height / individual::ExternalVehicle::landing_speed + 5.0));
+    side.before(node, id, t);
+    const sim::PeriodAccount account = node.fly_alone(t, sim::kStepsPerControlPeriod);
+    side.after(node);
+    t += sim::kStepsPerControlPeriod * control::FlightStack::step_seconds;
+    publish(account.status.state);
     next += std::chrono::milliseconds(10);
     std::this_thread::sleep_until(next);
   }
@@ -73,9 +125,32 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
   Writer<ReportMsg> reports(participant, &eventfleet_msgs_msg_dds__Report__desc, kReportTopic, QosProfile::lock_step, partition);
   Writer<HeartbeatMsg> heartbeat_writer(participant, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic,
                                         QosProfile::heartbeat, partition);
-  Writer<PoseStampedMsg> pose(participant, &geometry_msgs_msg_dds__PoseStamped__desc, pose_topic(id), QosProfile::sensor_data);
+  std::optional<CrazyflieLink> cf;
+  if (!options.crazyflie.empty()) cf.emplace(participant, options.crazyflie);
+  // rt/<id>/pose: this process's; with a Crazyflie of the vehicle's own name, that is its own pose topic.
+  std::optional<Writer<PoseStampedMsg>> pose;
+  if (!cf || cf->name() != id)
+    pose.emplace(participant, &geometry_msgs_msg_dds__PoseStamped__desc, pose_topic(id), QosProfile::sensor_data);
+  const auto publish_pose = [&](const VehicleState& s) {
+    if (pose) pose->write(pose_msg(s, s.time));
+  };
 
-  sim::VehicleNode node(sc, vehicle, sim::mission_space(sc), sim::mission_avoidance(sc));
+  sim::VehicleNode node(sc, vehicle, sim::mission_space(sc), sim::mission_avoidance(sc), cf.has_value());
+  VehicleSide side{cf, std::nullopt};
+  if (cf) {
+    side.last = cf->first_pose(kJoinTimeout);
+    if (!side.last)
+      throw BridgeError(fmt::format("{}: no pose on /{}/pose within {} s (is Crazyswarm2's server running?)", id,
+                                    cf->name(), kJoinTimeout.count()));
+    const Vec3 start = to_flight(sc, sc.vehicles[vehicle].start);
+    const double off = (side.last->position - start).norm();
+    if (off > kStartTolerance)
+      throw InputError(fmt::format("{}: the Crazyflie {} is at ({:.3f}, {:.3f}, {:.3f}), {:.2f} m from the vehicle's start "
+                                   "({:.3f}, {:.3f}, {:.3f}): fly it there first (more than {} m off)",
+                                   id, cf->name(), side.last->position.x(), side.last->position.y(),
+                                   side.last->position.z(), off, start.x(), start.y(), start.z(), kStartTolerance));
+    node.observe(side.last->position, side.last->attitude, side.last->stamp, 0.0);
+  }
 
   Reader<HeartbeatMsg> ground_beats(participant, &eventfleet_msgs_msg_dds__Heartbeat__desc, kHeartbeatTopic,
                                     QosProfile::heartbeat, partition);
@@ -148,7 +223,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
                                         kJoinTimeout.count()));
       }
       if (period > 0 && SteadyClock::now() - ground_heard > hold_after)
-        fail_safe(node, pose, id, last_time + sim::kStepsPerControlPeriod * control::FlightStack::step_seconds,
+        fail_safe(node, side, publish_pose, id, last_time + sim::kStepsPerControlPeriod * control::FlightStack::step_seconds,
                   ground_heard, land_after);
       if (period > 0 && now >= tick_deadline)
         throw BridgeError(fmt::format("{}: no Tick of period {} within {} s", id, period + 1, kPeriodTimeout.count()));
@@ -179,7 +254,11 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
         for (std::size_t v = 0; v < fleet; ++v) member[v] = is_member(msg, v) ? 1 : 0;
       });
     }
-    if (end) return flown;
+    if (end) {
+      land_at_end(node, side, publish_pose, id, last_time + sim::kStepsPerControlPeriod * control::FlightStack::step_seconds);
+      return flown;
+    }
+    side.before(node, id, *time);
     for (const auto& c : commands) node.apply(c);
     const auto mine = node.begin_period();
     to_neighbours.write(neighbour_msg(period, vehicle, mine));
@@ -219,12 +298,13 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
     // Only the members' messages count (one taken out may have spoken first).
     std::erase_if(flying, [&](const avoidance::NeighbourMessage& m) { return !member[static_cast<std::size_t>(m.id)]; });
     const sim::PeriodAccount account = node.finish_period(*time, flying, sim::kStepsPerControlPeriod);
+    side.after(node);
     ReportOut report(period, vehicle, account);
     report.msg.incarnation = incarnation;
     reports.write(report.msg);
     ++flown;
     heartbeats.finished(period);
-    pose.write(pose_msg(account.status.state, account.status.state.time));
+    publish_pose(account.status.state);
   }
 }
 

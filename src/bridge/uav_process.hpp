@@ -5,6 +5,7 @@
 // at the ground's end Tick, or with a BridgeError when the ground or a peer stays silent (kPeriodTimeout).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -15,7 +16,17 @@ namespace ef::bridge {
 struct UavProcessOptions {
   std::uint32_t domain = 0;
   std::string session;  // the fleet's partition (topics.hpp); empty: none
+  // The Crazyswarm2 backend (crazyflie_link.hpp): the name (ROS namespace) of the Crazyflie that flies this
+  // vehicle. Empty: the simulated vehicle. The Crazyflie must be hovering within kStartTolerance of the
+  // vehicle's start when the process starts (taken off and flown there by Crazyswarm2's own services).
+  std::string crazyflie;
 };
+
+inline constexpr double kStartTolerance = 0.5;  // m
+// A Crazyflie whose pose is not heard for this long is lost to its process, which ends (BridgeError): the
+// ground finds it unreachable and hands its work on, and the Crazyflie's own commander watchdog, without
+// set-points, levels it and stops its motors (Crazyflie firmware, commander.h: 0.5 s and 2 s).
+inline constexpr std::chrono::milliseconds kPoseSilence{1000};
 
 // Returns the number of control periods flown.
 std::uint64_t run_uav_process(const Scenario& scenario, const std::string& id, const UavProcessOptions& options);

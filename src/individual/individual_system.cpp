@@ -18,6 +18,10 @@ IndividualSystem::IndividualSystem(int vehicle, std::string id, const Individual
     : vehicle_(vehicle), id_(std::move(id)), config_(config), stack_(config_.params, config_.gains) {
   stack_.reset_hover(start, 0.0, 0.0);
   hold_.position = start;
+  if (config_.external_vehicle) {
+    external_.emplace(start);
+    return;
+  }
   // Each vehicle's own streams, apart from every other draw of the scenario.
   const Rng root(config_.seed);
   const auto index = static_cast<std::uint64_t>(vehicle);
@@ -35,12 +39,22 @@ IndividualSystem::IndividualSystem(int vehicle, std::string id, const Individual
 }
 
 void IndividualSystem::step(const Setpoint& setpoint) {
+  if (external_) {
+    // The real vehicle flies it: handed on (its link down: nothing goes out, and its own watchdog acts).
+    external_command_.reset();
+    if (link_up_) external_command_ = external_->command(setpoint, external_time_);
+    return;
+  }
   if (!begin_step(setpoint)) return;
   stack_.step_physics();
   stack_.end_step();
 }
 
 bool IndividualSystem::begin_step(const Setpoint& setpoint) {
+  if (external_) {  // nothing to simulate
+    step(setpoint);
+    return false;
+  }
   if (wind_) stack_.set_air_velocity(wind_->advance(stack_.time() + control::FlightStack::step_seconds));
   if (sensor_) {
     const VehicleState s = stack_.state();
@@ -50,7 +64,14 @@ bool IndividualSystem::begin_step(const Setpoint& setpoint) {
   return link_up_ ? stack_.begin_step(setpoint) : stack_.begin_step_without_setpoint();
 }
 
+void IndividualSystem::observe(const Vec3& position, const Eigen::Matrix3d& attitude, double stamp, double time) {
+  if (!external_) return;
+  external_->observe(position, attitude, stamp);
+  external_time_ = time;
+}
+
 void IndividualSystem::set_rotor_efficiency(int rotor, double efficiency) {
+  if (external_) return;  // a real rotor is as it is
   vehicle::RotorVector e = stack_.quadcopter().rotor_efficiency();
   e[rotor - 1] = efficiency;
   stack_.set_rotor_efficiency(e);
@@ -59,7 +80,9 @@ void IndividualSystem::set_rotor_efficiency(int rotor, double efficiency) {
 bool IndividualSystem::set_goal(const Goal& goal, planning::PathPlanner& planner) {
   goal_ = goal;
   has_goal_ = true;
-  if (!airborne() || stack_.mode() == control::FlightMode::landing) return false;
+  const bool landing = external_ ? external_->mode() == ExternalVehicle::Mode::landing
+                                 : stack_.mode() == control::FlightMode::landing;
+  if (!airborne() || landing) return false;
   const Vec3 here = state().position;
   auto path = planner.plan(here, goal.hover.value_or(goal.position));
   if (path.empty()) {
@@ -101,6 +124,13 @@ std::optional<Arrival> IndividualSystem::arrival() const {
 void IndividualSystem::restart(double altitude_z) {
   Vec3 p = state().position;
   p[2] = altitude_z;
+  if (external_) {
+    external_->take_off();
+    follower_.reset();
+    hold_ = Setpoint{};
+    hold_.position = p;
+    return;
+  }
   const double t = stack_.time();
   stack_ = control::FlightStack(config_.params, config_.gains);
   stack_.reset_hover(p, 0.0, t);

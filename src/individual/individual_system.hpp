@@ -14,6 +14,7 @@
 #include "core/free_space.hpp"
 #include "core/messages.hpp"
 #include "individual/control/flight_stack.hpp"
+#include "individual/external_vehicle.hpp"
 #include "individual/following/path_follower.hpp"
 #include "individual/planning/path_planner.hpp"
 #include "vehicle/quadcopter_params.hpp"
@@ -37,6 +38,10 @@ struct IndividualConfig {
   // The walls the vehicle keeps its clearance from (shared by the fleet; null or without walls: none). The
   // follower's reference is clamped into the clear part (FreeSpace::clamp), whatever the path says.
   std::shared_ptr<const FreeSpace> space;
+  // The vehicle is flown by a flight controller of its own (external_vehicle.hpp: a Crazyflie behind
+  // Crazyswarm2): no flight stack is simulated, the state is what observe() measured, and step() hands
+  // the set-point on (command()). Sensing, wind and rotor faults are the real vehicle's then.
+  bool external_vehicle = false;
 };
 
 // The configuration the scenario's `vehicle:` block gives, with the named model and its gains.
@@ -68,8 +73,10 @@ class IndividualSystem {
   void end_step() { stack_.end_step(); }
   control::FlightStack& flight_stack() { return stack_; }
 
-  // The true state (what the metrics, the arrivals and the Group System see).
+  // The true state (what the metrics, the arrivals and the Group System see); of an external vehicle,
+  // the state last measured.
   VehicleState state() const {
+    if (external_) return external_->state(vehicle_, external_time_);
     VehicleState s = stack_.state();
     s.vehicle = vehicle_;
     return s;
@@ -78,6 +85,7 @@ class IndividualSystem {
   // and the safety filter use. The true state when the scenario has no `sensing`.
   VehicleState measured_state() const {
     VehicleState s = state();
+    if (external_) return s;
     if (sensor_) {
       s.position = sensor_->measured().position;
       s.velocity = sensor_->measured().velocity;
@@ -87,12 +95,19 @@ class IndividualSystem {
   // The arrival report, while the vehicle is within arrival_radius of an event goal.
   std::optional<Arrival> arrival() const;
 
-  bool airborne() const { return stack_.mode() != control::FlightMode::landed; }
+  bool airborne() const {
+    if (external_) return external_->mode() != ExternalVehicle::Mode::landed;
+    return stack_.mode() != control::FlightMode::landed;
+  }
   // Landing, landed, or falling with its motors cut: it flies no set-point any more.
-  bool landing_or_landed() const { return stack_.mode() != control::FlightMode::flying; }
+  bool landing_or_landed() const {
+    if (external_) return external_->mode() != ExternalVehicle::Mode::flying;
+    return stack_.mode() != control::FlightMode::flying;
+  }
   // It flies the set-points it is given now: flying, its link up, and not held by its watchdog. A vehicle
   // that does not is passive to the safety filter: its neighbours keep the distance alone.
   bool obeys_setpoints() const {
+    if (external_) return external_->mode() == ExternalVehicle::Mode::flying && link_up_;
     return stack_.mode() == control::FlightMode::flying && link_up_ &&
            stack_.supervisor().verdict() == control::SupervisorVerdict::nominal;
   }
@@ -103,7 +118,11 @@ class IndividualSystem {
   bool link_up() const { return link_up_; }
   void set_rotor_efficiency(int rotor, double efficiency);
   const control::Supervisor& supervisor() const { return stack_.supervisor(); }
-  void land() { stack_.land(0.0); follower_.reset(); }
+  void land() {
+    if (external_) external_->land(external_time_);
+    else stack_.land(0.0);
+    follower_.reset();
+  }
   // Back in service after a failure is cleared: a fresh take-off, hovering at `altitude_z` above where it
   // landed.
   void restart(double altitude_z);
@@ -121,6 +140,13 @@ class IndividualSystem {
     return follower_ ? std::optional<Vec3>(follower_->end_point()) : std::nullopt;
   }
 
+  // An external vehicle (IndividualConfig::external_vehicle): its pose measured at `stamp` (the
+  // measurement's clock), taken at mission time `time`; and the command its last step() handed on (none:
+  // nothing to send, landed or its link down).
+  bool external() const { return external_.has_value(); }
+  void observe(const Vec3& position, const Eigen::Matrix3d& attitude, double stamp, double time);
+  const std::optional<Setpoint>& external_command() const { return external_command_; }
+
  private:
   int vehicle_;
   std::string id_;
@@ -134,6 +160,9 @@ class IndividualSystem {
   bool link_up_ = true;
   std::optional<vehicle::Sensor> sensor_;
   std::optional<vehicle::Wind> wind_;
+  std::optional<ExternalVehicle> external_;
+  double external_time_ = 0.0;
+  std::optional<Setpoint> external_command_;
 };
 
 }  // namespace ef::individual

@@ -11,13 +11,23 @@
 namespace ef::sim {
 
 VehicleNode::VehicleNode(const Scenario& sc, std::size_t vehicle, std::shared_ptr<const FreeSpace> space,
-                         const avoidance::AvoidanceConfig& avoidance)
+                         const avoidance::AvoidanceConfig& avoidance, bool external)
     : vehicle_(vehicle),
-      config_(fleet_individual_config(sc, space)),
+      config_([&] {
+        auto c = fleet_individual_config(sc, space);
+        c.external_vehicle = external;
+        return c;
+      }()),
       uav_(static_cast<int>(vehicle), sc.vehicles.at(vehicle).id, config_, to_flight(sc, sc.vehicles.at(vehicle).start)),
       planner_(sc.grid, flight_frame(sc.domain), space),
       space_(std::move(space)),
-      avoidance_(avoidance) {}
+      avoidance_(avoidance),
+      observed_(uav_.state().position) {}
+
+void VehicleNode::observe(const Vec3& position, const Eigen::Matrix3d& attitude, double stamp, double t) {
+  observed_ = uav_.state().position;
+  uav_.observe(position, attitude, stamp, t);
+}
 
 void VehicleNode::apply(const VehicleCommand& c) {
   switch (c.kind) {
@@ -97,7 +107,12 @@ PeriodAccount VehicleNode::finish_period(double t, std::span<const avoidance::Ne
       account.arrival = *arrival;
     }
     account.steps.reserve(static_cast<std::size_t>(steps));
-    for (int s = 0; s < steps; ++s) {
+    if (uav_.external()) {
+      uav_.step(setpoint);  // handed on: the vehicle flies it on its own
+      const Vec3 now = uav_.state().position;
+      for (int s = 1; s <= steps; ++s) account.steps.push_back(observed_ + (now - observed_) * (double(s) / steps));
+    }
+    for (int s = 0; s < steps && !uav_.external(); ++s) {
       uav_.step(setpoint);
       account.steps.push_back(uav_.state().position);
     }

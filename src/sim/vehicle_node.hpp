@@ -61,7 +61,7 @@ class VehicleNode {
  public:
   // `avoidance`: the filter's configuration (the scenario's, with its fault margin).
   VehicleNode(const Scenario& scenario, std::size_t vehicle, std::shared_ptr<const FreeSpace> space,
-              const avoidance::AvoidanceConfig& avoidance);
+              const avoidance::AvoidanceConfig& avoidance, bool external = false);
 
   std::size_t vehicle() const { return vehicle_; }
   const std::string& id() const { return uav_.id(); }
@@ -80,6 +80,14 @@ class VehicleNode {
   void hold();
   PeriodAccount fly_alone(double t, int steps);
 
+  // A vehicle flown by its own flight controller (individual/external_vehicle.hpp; `external` in the
+  // constructor): its pose as measured at `stamp`, for the period starting at mission time `t` (call it
+  // before begin_period), and the set-point to send it once the period is finished (none: send nothing).
+  // Its steps in the period's account are its measured positions, from the last period's to this one's in
+  // equal parts: no finer truth is known of a real vehicle.
+  void observe(const Vec3& position, const Eigen::Matrix3d& attitude, double stamp, double t);
+  const std::optional<Setpoint>& external_command() const { return uav_.external_command(); }
+
  private:
   std::size_t vehicle_;
   individual::IndividualConfig config_;
@@ -91,6 +99,7 @@ class VehicleNode {
   std::optional<Vec3> last_command_;   // the velocity its last filtered set-point commands
   std::optional<avoidance::NeighbourMessage> message_;
   Setpoint reference_;
+  Vec3 observed_ = Vec3::Zero();  // an external vehicle's position at the last period's start
   // Scratch: the fleet's messages in id order, and each one's neighbours.
   std::vector<avoidance::NeighbourMessage> fleet_, others_;
 };
