@@ -3,9 +3,27 @@
 
 #include <nlohmann/json.hpp>
 
-#include "server/state_json.hpp"
-
 namespace ef::server {
+
+PageTick PageBroadcast::begin_tick(const Station& station, const Frame& frame, const Scenario& scenario) {
+  live_.advance(frame, scenario);
+  regions_.update(frame.regions, scenario, frame.generation);
+  return PageTick(station, frame, *this);
+}
+
+const std::string& PageTick::regions_text(const PageClient& client) {
+  const RegionsCoder& regions = broadcast_.regions_;
+  if (client.has_regions) {
+    auto it = regions_delta_texts_.find(client.regions_version);
+    if (it == regions_delta_texts_.end()) {
+      const auto delta = regions.delta(client.regions_version);
+      it = regions_delta_texts_.emplace(client.regions_version, delta ? delta->dump() : std::string()).first;
+    }
+    if (!it->second.empty()) return it->second;
+  }
+  if (regions_full_text_.empty()) regions_full_text_ = regions.full().dump();
+  return regions_full_text_;
+}
 
 void PageTick::send(PageClient& client, Outbox& out) {
   if (client.generation != frame_.generation) {
@@ -13,19 +31,23 @@ void PageTick::send(PageClient& client, Outbox& out) {
     out.text(scenario_text_);
     client.generation = frame_.generation;
     client.has_regions = false;
+    client.live_seq = 0;
   }
-  if (!client.has_regions || client.regions_version != frame_.regions.version) {
-    if (regions_text_.empty()) regions_text_ = regions_json(frame_.regions, scenario_).dump();
-    out.text(regions_text_);
-    client.regions_version = frame_.regions.version;
+  const RegionsCoder& regions = broadcast_.regions_;
+  if (!client.has_regions || client.regions_version != regions.version()) {
+    out.text(regions_text(client));
+    client.regions_version = regions.version();
     client.has_regions = true;
   }
-  if (state_text_.empty()) {
-    nlohmann::json state = live_state_json(frame_, scenario_);
-    state["log"] = frame_.log;
-    state_text_ = state.dump();
+  const LiveStateCoder& live = broadcast_.live_;
+  if (live.has_delta() && client.live_seq + 1 == live.seq()) {
+    if (live_delta_text_.empty()) live_delta_text_ = live.delta().dump();
+    out.text(live_delta_text_);
+  } else {
+    if (live_full_text_.empty()) live_full_text_ = live.full().dump();
+    out.text(live_full_text_);
   }
-  out.text(state_text_);
+  client.live_seq = live.seq();
 }
 
 }  // namespace ef::server

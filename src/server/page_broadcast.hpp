@@ -1,14 +1,18 @@
 // The page's own live WebSocket (subprotocol "eventfleet.v1", or none): at each tick a client gets the
-// scenario when it lacks the loaded one, the regions when they changed, then the live state (state_json.hpp).
-// The page only listens.
+// scenario when it lacks the loaded one, the regions when they changed (whole, or the cells that
+// changed: regions_coding.hpp), then the live state (whole, or what changed since the previous tick:
+// live_state_coding.hpp). The page only listens.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 
 #include "core/scenario.hpp"
+#include "server/live_state_coding.hpp"
 #include "server/outbox.hpp"
+#include "server/regions_coding.hpp"
 #include "server/station.hpp"
 
 namespace ef::server {
@@ -20,21 +24,41 @@ struct PageClient {
   std::uint64_t generation = 0;       // the scenario message this client has
   std::uint64_t regions_version = 0;  // the regions it has
   bool has_regions = false;
+  std::uint64_t live_seq = 0;         // the tick of the last live state it was sent (0: none)
+};
+
+class PageTick;
+
+// What the page's protocol keeps from tick to tick: the previous live state and the last changes of
+// the regions, so that a client that has them gets only what changed.
+class PageBroadcast {
+ public:
+  // The next tick, for the clients that are sent it (a client skipped in a tick gets everything next).
+  PageTick begin_tick(const Station& station, const Frame& frame, const Scenario& scenario);
+
+ private:
+  LiveStateCoder live_;
+  RegionsCoder regions_;
+  friend class PageTick;
 };
 
 // One tick of the page's protocol. Each document is made once, for the first client that needs it.
 class PageTick {
  public:
-  PageTick(const Station& station, const Frame& frame, const Scenario& scenario)
-      : station_(station), frame_(frame), scenario_(scenario) {}
   // Sends `client` what it lacks, in order: the scenario, the regions, the live state.
   void send(PageClient& client, Outbox& out);
 
  private:
+  friend class PageBroadcast;
+  PageTick(const Station& station, const Frame& frame, const PageBroadcast& broadcast)
+      : station_(station), frame_(frame), broadcast_(broadcast) {}
+  const std::string& regions_text(const PageClient& client);
+
   const Station& station_;
   const Frame& frame_;
-  const Scenario& scenario_;
-  std::string state_text_, regions_text_, scenario_text_;
+  const PageBroadcast& broadcast_;
+  std::string scenario_text_, regions_full_text_, live_full_text_, live_delta_text_;
+  std::map<std::uint64_t, std::string> regions_delta_texts_;  // by the version a client has
 };
 
 }  // namespace ef::server

@@ -11,8 +11,6 @@
 
 namespace ef::server {
 
-namespace {
-
 using json = nlohmann::json;
 
 // Millimetres are plenty on a map and keep the message short. A value that is not finite (say, the
@@ -21,6 +19,8 @@ json rounded(double value) {
   if (!std::isfinite(value)) return json(nullptr);
   return std::round(value * 1000.0) / 1000.0;
 }
+
+namespace {
 
 json point(const Vec3& p, int dims) {
   json a = json::array();
@@ -48,6 +48,34 @@ std::vector<std::size_t> map_slice(const Scenario& scenario) {
   return cells;
 }
 
+json event_json(const sim::EventView& e, int dims) {
+  json item{{"id", e.id},
+            {"position", point(e.position, dims)},
+            {"uavs", e.uavs},
+            {"served", e.served},
+            {"time", rounded(e.time)},
+            {"vehicles", e.vehicles},
+            {"done", e.done},
+            {"rejected", e.rejected},
+            {"source", e.source}};
+  item["waiting_time"] = e.waiting_time ? rounded(*e.waiting_time) : json(nullptr);
+  if (e.rejected) item["reason"] = e.reason;
+  return item;
+}
+
+json metrics_json(const sim::MissionMetrics& m) {
+  return json{{"generated", m.generated},
+              {"served", m.served},
+              {"unserved", m.unserved},
+              {"queued", m.queued},
+              {"mean_waiting_time", rounded(m.mean_waiting_time)},
+              {"p95_waiting_time", rounded(m.p95_waiting_time)},
+              {"min_separation", rounded(m.min_separation)},
+              {"separation_violations", m.separation_violations},
+              {"distance_flown", rounded(m.distance_flown)},
+              {"real_time_factor", rounded(m.real_time_factor)}};
+}
+
 json live_state_json(const Frame& frame, const Scenario& scenario) {
   const int dims = scenario.domain.dims;
   json vehicles = json::array();
@@ -62,31 +90,7 @@ json live_state_json(const Frame& frame, const Scenario& scenario) {
                         {"distance_flown", rounded(v.distance_flown)}});
   }
   json events = json::array();
-  for (const auto& e : frame.events) {
-    json item{{"id", e.id},
-              {"position", point(e.position, dims)},
-              {"uavs", e.uavs},
-              {"served", e.served},
-              {"time", rounded(e.time)},
-              {"vehicles", e.vehicles},
-              {"done", e.done},
-              {"rejected", e.rejected},
-              {"source", e.source}};
-    item["waiting_time"] = e.waiting_time ? rounded(*e.waiting_time) : json(nullptr);
-    if (e.rejected) item["reason"] = e.reason;
-    events.push_back(std::move(item));
-  }
-  const auto& m = frame.metrics;
-  json metrics{{"generated", m.generated},
-               {"served", m.served},
-               {"unserved", m.unserved},
-               {"queued", m.queued},
-               {"mean_waiting_time", rounded(m.mean_waiting_time)},
-               {"p95_waiting_time", rounded(m.p95_waiting_time)},
-               {"min_separation", rounded(m.min_separation)},
-               {"separation_violations", m.separation_violations},
-               {"distance_flown", rounded(m.distance_flown)},
-               {"real_time_factor", rounded(m.real_time_factor)}};
+  for (const auto& e : frame.events) events.push_back(event_json(e, dims));
   json doc{{"type", "state"},
            {"generation", frame.generation},
            {"time", rounded(frame.time)},
@@ -95,7 +99,7 @@ json live_state_json(const Frame& frame, const Scenario& scenario) {
            {"finished", frame.finished},
            {"vehicles", std::move(vehicles)},
            {"events", std::move(events)},
-           {"metrics", std::move(metrics)}};
+           {"metrics", metrics_json(frame.metrics)}};
   if (!frame.error.empty()) doc["error"] = frame.error;
   return doc;
 }
@@ -145,22 +149,6 @@ json scenario_description_json(const Scenario& scenario) {
               {"blocked", run_length_encode(blocked)},
               {"demand", base64_encode(bytes)},
               {"demand_peak", rounded(peak)}};
-}
-
-json regions_json(const sim::RegionsView& regions, const Scenario& scenario) {
-  const auto slice = map_slice(scenario);
-  json owners = json::array();
-  for (const auto& level : regions.owner) {
-    std::vector<std::int32_t> cells(slice.size(), -1);
-    if (level.size() == scenario.grid.size())
-      for (std::size_t s = 0; s < slice.size(); ++s) cells[s] = level[slice[s]];
-    owners.push_back(run_length_encode(cells));
-  }
-  return json{{"type", "regions"},
-              {"version", regions.version},
-              {"levels", regions.levels},
-              {"cells", {scenario.grid.cells()[0], scenario.grid.cells()[1]}},
-              {"owners", std::move(owners)}};
 }
 
 }  // namespace ef::server

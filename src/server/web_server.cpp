@@ -92,6 +92,7 @@ struct WebServer::Impl {
   std::unique_ptr<asio::steady_timer> timer;
   std::unique_ptr<asio::signal_set> signals;
   FoxgloveBroadcast foxglove;
+  PageBroadcast page_broadcast;
   std::uint64_t tick = 0;
   int bound_port = 0;
   std::atomic<std::uint64_t> dropped{0};
@@ -283,7 +284,7 @@ struct WebServer::Impl {
     if (frame.generation != foxglove.generation()) ensure_channels();
     if (clients.empty()) return;
 
-    PageTick page(station, frame, *scenario);
+    PageTick page = page_broadcast.begin_tick(station, frame, *scenario);
     FoxgloveTick fox = foxglove.begin_tick(frame, *scenario, tick, options.rate_hz);
     for (auto& [hdl, client] : clients) {
       websocketpp::lib::error_code ec;

@@ -8,6 +8,11 @@ if(TARGET test_server)
            COMMAND ${EF_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/server/foxglove_client_test.cjs $<TARGET_FILE:eventfleet>
                    ${CMAKE_CURRENT_SOURCE_DIR}/server/scenarios/field.yaml)
   set_tests_properties(server_foxglove PROPERTIES TIMEOUT 120)
+  # The page's code for the coded live feed (web/src/live.ts) against the real server.
+  add_test(NAME server_page_feed
+           COMMAND ${EF_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/server/page_feed_client_test.cjs $<TARGET_FILE:eventfleet>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/server/scenarios/field.yaml)
+  set_tests_properties(server_page_feed PROPERTIES TIMEOUT 120)
   # Chromium under the sanitized build would only test chromium's patience: Release only.
   if(NOT EVENTFLEET_SANITIZE)
     add_test(NAME server_browser

@@ -130,7 +130,8 @@ bool wait_for(F done, double seconds) {
 }
 
 TEST(SlowClient, IsDroppedWhileOthersKeepReceiving) {
-  // The hundred-UAV scenario at the highest rate: each live state message is several KiB.
+  // The hundred-UAV scenario at the highest rate: the whole live state is several KiB, each difference
+  // after it (paused: nothing moves) one or two.
   StationOptions options;
   options.scenario_file = kScenarios / "fleet100.yaml";
   options.scenario_dir = kScenarios;
@@ -171,7 +172,7 @@ TEST(SlowClient, IsDroppedWhileOthersKeepReceiving) {
     while (auto frame = read_frame(fd)) {
       if (frame->opcode == 0x1) {
         const json doc = json::parse(frame->payload, nullptr, false);
-        if (doc.is_object() && doc.contains("vehicles") && doc.contains("time"))
+        if (doc.is_object() && doc.value("type", "") == "live")
           state_bytes = std::max(state_bytes.load(), frame->payload.size());
         else
           other_bytes += frame->payload.size();

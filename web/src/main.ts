@@ -2,23 +2,13 @@
 // events, obstacles), a click to place an event, the fleet table and the waiting-time chart. It talks
 // to the server that serves it: a WebSocket for the live state, the JSON API for everything it asks.
 
+import { LiveRegions, LiveState, StateMsg, decodeRuns } from "./live";
+
 interface ScenarioMsg {
   type: "scenario"; name: string; source: string; dims: number; lo: number[]; hi: number[]; cells: number[];
   altitude: number; levels: number; fleet: number; vehicles: string[]; obstacles: number[][];
   blocked: number[]; demand: string; scenarios: string[]; generation: number;
 }
-interface RegionsMsg { type: "regions"; version: number; levels: number; cells: number[]; owners: number[][] }
-interface Vehicle { id: string; position: number[]; status: string; event: number; path: number[][]; distance_flown: number }
-interface EventItem {
-  id: number; position: number[]; uavs: number; served: boolean; time: number; vehicles: string[];
-  done: boolean; rejected: boolean; waiting_time: number | null; reason?: string;
-}
-interface StateMsg {
-  type: "state"; generation: number; time: number; paused: boolean; speed: number; finished: boolean; error?: string;
-  vehicles: Vehicle[]; events: EventItem[]; log: string[];
-  metrics: Record<string, number | null>;
-}
-
 const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
 const SPEEDS: [string, number][] = [["×1", 1], ["×2", 2], ["×5", 5], ["×10", 10], ["max", 0]];
 
@@ -29,8 +19,9 @@ const chart = $<HTMLCanvasElement>("chart");
 const statusLine = $<HTMLSpanElement>("status");
 
 let scenario: ScenarioMsg | null = null;
-let regions: { version: number; owners: Int32Array[] } | null = null;
+let regions: LiveRegions | null = null;
 let state: StateMsg | null = null;
+let live = new LiveState();
 let demandImage: HTMLCanvasElement | null = null;
 let regionImage: HTMLCanvasElement | null = null;
 let regionImageKey = "";
@@ -52,16 +43,6 @@ async function api(method: string, path: string, body?: unknown): Promise<{ stat
   let json: any = null;
   try { json = await response.json(); } catch { json = null; }
   return { status: response.status, json };
-}
-
-function decodeRuns(runs: number[], size: number): Int32Array {
-  const out = new Int32Array(size).fill(-1);
-  let k = 0;
-  for (let r = 0; r + 1 < runs.length; r += 2) {
-    const value = runs[r], count = runs[r + 1];
-    for (let n = 0; n < count && k < size; ++n) out[k++] = value;
-  }
-  return out;
 }
 
 function hexToRgb(hex: string): [number, number, number] {
@@ -257,7 +238,7 @@ function renderPanel() {
 }
 
 function onScenario(s: ScenarioMsg) {
-  scenario = s; regions = null; regionImage = null; regionImageKey = ""; regionEdges = []; history = [];
+  scenario = s; regions = null; live = new LiveState(); regionImage = null; regionImageKey = ""; regionEdges = []; history = [];
   buildDemandImage(s);
   const levelSelect = $<HTMLSelectElement>("level");
   levelSelect.innerHTML = "";
@@ -293,11 +274,10 @@ function connect() {
   ws.onmessage = (message) => {
     const data = JSON.parse(message.data as string);
     if (data.type === "scenario") onScenario(data);
-    else if (data.type === "regions" && scenario) {
-      const size = scenario.cells[0] * scenario.cells[1];
-      regions = { version: data.version, owners: (data as RegionsMsg).owners.map((r) => decodeRuns(r, size)) };
-      regionImageKey = "";
-    } else if (data.type === "state") onState(data);
+    else if ((data.type === "regions" || data.type === "regions_delta") && scenario) {
+      const held = regions ?? new LiveRegions();
+      if (held.apply(data, scenario.cells[0] * scenario.cells[1])) { regions = held; regionImageKey = ""; }
+    } else if (data.type === "live" && live.apply(data)) onState(live.view());
   };
 }
 
