@@ -26,6 +26,12 @@ HttpReply error_reply(int status, const std::string& reason) { return {status, j
 constexpr double kMaxLagWall = 0.25;
 // Simulated seconds per step of the "as fast as possible" clock; the lock is released between steps.
 constexpr double kFastChunk = 0.05;
+// The longest the clock holds the lock at a time (wall), in steps of kHoldStep simulated seconds: the
+// broadcaster takes its 10-20 frames a second in between, even from a fleet (1000 UAVs, say) that
+// simulates slower than real time. Without it one hold lasted up to kMaxLagWall of work, and the page
+// got 3 to 4 frames a second instead of 10.
+constexpr auto kMaxHold = std::chrono::milliseconds(30);
+constexpr double kHoldStep = 0.01;
 // The mission's duration in a live session (simulated seconds: about 30 years).
 constexpr double kLiveDuration = 1e9;
 
@@ -105,9 +111,14 @@ void Station::run_clock() {
         try {
           if (speed_ > 0.0) {
             debt = std::min(debt + speed_ * wall, speed_ * kMaxLagWall);
-            const double before = mission_->time();
-            mission_->advance(debt);
-            debt -= mission_->time() - before;
+            const auto hold_end = now + kMaxHold;
+            while (debt > 0.0 && Clock::now() < hold_end) {
+              const double before = mission_->time();
+              mission_->advance(std::min(debt, kHoldStep));
+              const double done = mission_->time() - before;
+              debt -= done;
+              if (!(done > 0.0)) break;  // less than one physics step owed, or the mission closed
+            }
           } else {
             fast = true;
             mission_->advance(kFastChunk);

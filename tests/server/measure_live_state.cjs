@@ -10,13 +10,16 @@ async function main() {
   const [binary, scenario, seconds = "10", rate = "10"] = process.argv.slice(2);
   const server = await startServer(binary, [scenario, "--speed", "1", "--rate", rate]);
   const sizes = { live: [], regions: [], regions_delta: [], scenario: [] };
-  const arrivals = [];
+  const arrivals = [], times = [];
   const ws = new WebSocket(`ws://127.0.0.1:${server.port}/ws`, ["eventfleet.v1"]);
   ws.on("message", (data) => {
     const text = data.toString();
-    const type = JSON.parse(text).type;
-    sizes[type].push(Buffer.byteLength(text));
-    if (type === "live") arrivals.push(performance.now());
+    const msg = JSON.parse(text);
+    sizes[msg.type].push(Buffer.byteLength(text));
+    if (msg.type === "live") {
+      arrivals.push(performance.now());
+      times.push(msg.time);
+    }
   });
   await new Promise((r) => setTimeout(r, Number(seconds) * 1000));
   ws.close();
@@ -28,7 +31,7 @@ async function main() {
   console.log(JSON.stringify({
     live_messages: sizes.live.length, live_first_bytes: sizes.live[0], live_bytes_median: median(later),
     live_bytes_mean: Math.round(mean(later)), live_bytes_max: Math.max(...later),
-    requested_rate_hz: Number(rate), live_rate_hz: +((arrivals.length - 1) / span).toFixed(2),
+    simulated_seconds: +(times.at(-1) - times[0]).toFixed(1), requested_rate_hz: Number(rate), live_rate_hz: +((arrivals.length - 1) / span).toFixed(2),
     regions_first_bytes: sizes.regions[0], regions_messages: sizes.regions.length + sizes.regions_delta.length,
     regions_delta_bytes_median: median(sizes.regions_delta), regions_delta_bytes_max: Math.max(0, ...sizes.regions_delta),
     scenario_bytes: sizes.scenario[0],

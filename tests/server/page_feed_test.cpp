@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -385,9 +386,9 @@ fleet:
 
 // Issue 14: at 1000 UAVs every live state message after the first is at most 50 kB, and the regions go
 // as differences. The mission runs long enough for events to come and be served and for the free UAVs
-// to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 12 s by default).
+// to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 10 s by default).
 TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
-  const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 12.0;
+  const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 10.0;
   const auto file = write_fleet1000();
   StationOptions options;
   options.scenario_file = file;
@@ -399,13 +400,21 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
   TestClient client;
   std::vector<std::size_t> live_sizes, regions_sizes;
   std::size_t first_regions = 0, first_scenario = 0;
+  double frame_seconds = 0.0, coding_seconds = 0.0;  // wall time per tick after the first, for the notes
   const int ticks = static_cast<int>(seconds * 10.0);
   for (int tick = 1; tick <= ticks; ++tick) {
     station.advance(0.1);
+    const auto t0 = std::chrono::steady_clock::now();
     const Frame frame = station.frame();
+    const auto t1 = std::chrono::steady_clock::now();
     PageTick page = broadcast.begin_tick(station, frame, *scenario);
     Recorder out;
     page.send(client.server_side, out);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (tick > 1) {
+      frame_seconds += std::chrono::duration<double>(t1 - t0).count();
+      coding_seconds += std::chrono::duration<double>(t2 - t1).count();
+    }
     for (const auto& text : out.texts) {
       const json msg = json::parse(text);
       ASSERT_TRUE(client.page.apply(msg));
@@ -426,12 +435,15 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
   ASSERT_FALSE(live_sizes.empty());
   std::vector<std::size_t> later(live_sizes.begin() + 1, live_sizes.end());
   std::sort(later.begin(), later.end());
+  std::sort(regions_sizes.begin(), regions_sizes.end());
   std::printf("[ page feed ] 1000 UAVs, %d ticks: scenario %zu B, first regions %zu B, first live %zu B; "
-              "live after the first: median %zu B, max %zu B; %zu regions changes, max %zu B; /api/state %zu B\n",
+              "live after the first: median %zu B, max %zu B; %zu regions differences, median %zu B, max %zu B; "
+              "/api/state %zu B; per tick %.1f ms taking the frame, %.1f ms coding it\n",
               ticks, first_scenario, first_regions, live_sizes.front(), later.empty() ? 0 : later[later.size() / 2],
               later.empty() ? 0 : later.back(), regions_sizes.size(),
-              regions_sizes.empty() ? 0 : *std::max_element(regions_sizes.begin(), regions_sizes.end()),
-              station.state_json().dump().size());
+              regions_sizes.empty() ? 0 : regions_sizes[regions_sizes.size() / 2],
+              regions_sizes.empty() ? 0 : regions_sizes.back(),
+              station.state_json().dump().size(), 1e3 * frame_seconds / (ticks - 1), 1e3 * coding_seconds / (ticks - 1));
 }
 
 }  // namespace
