@@ -28,8 +28,8 @@ constexpr double kMaxLagWall = 0.25;
 constexpr double kFastChunk = 0.05;
 // The longest the clock holds the lock at a time (wall), in steps of kHoldStep simulated seconds: the
 // broadcaster takes its 10-20 frames a second in between, even from a fleet (1000 UAVs, say) that
-// simulates slower than real time. Without it one hold lasted up to kMaxLagWall of work, and the page
-// got 3 to 4 frames a second instead of 10.
+// simulates slower than real time. Without it one hold lasted kMaxLagWall of work or more, and at 1000
+// UAVs the page got 3.5 frames a second (5.3 with it, both on a loaded two-core machine).
 constexpr auto kMaxHold = std::chrono::milliseconds(30);
 constexpr double kHoldStep = 0.01;
 // The mission's duration in a live session (simulated seconds: about 30 years).

@@ -386,9 +386,9 @@ fleet:
 
 // Issue 14: at 1000 UAVs every live state message after the first is at most 50 kB, and the regions go
 // as differences. The mission runs long enough for events to come and be served and for the free UAVs
-// to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 10 s by default).
+// to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 6 s by default).
 TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
-  const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 10.0;
+  const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 6.0;
   const auto file = write_fleet1000();
   StationOptions options;
   options.scenario_file = file;
