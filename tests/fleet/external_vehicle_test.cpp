@@ -69,10 +69,7 @@ fleet: {vehicles: [{id: uav1, start: [1, 1]}, {id: uav2, start: [3, 1]}]}
 TEST(ExternalVehicle, TheNodeFliesOnWhatItMeasuresAndHandsItsSetPointOn) {
   const Scenario sc = parse_scenario(kPair, "pair.yaml", ".");
   sim::VehicleNode node(sc, 0, sim::mission_space(sc), sim::mission_avoidance(sc), /*external=*/true);
-  Goal g;
-  g.vehicle = 0;
-  g.kind = Goal::Kind::coverage;
-  g.position = {1.0, 4.0, 1.0};
+  const Goal g{0, Vec3(1.0, 4.0, 1.0), Goal::Kind::coverage, -1, std::nullopt};
   node.apply(sim::VehicleCommand{sim::VehicleCommand::Kind::goal, 0, g, 0.0, 0, true});
   // Measured 0.1 m further along y than the start, 10 ms later.
   node.observe(Vec3(1.0, 1.0, 1.0), Eigen::Matrix3d::Identity(), 50.0, 0.0);
