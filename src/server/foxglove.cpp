@@ -121,12 +121,12 @@ std::string foxglove_pose(const sim::VehicleView& vehicle, double time) {
 std::string foxglove_scene(const Frame& frame, const Scenario& scenario, bool with_regions) {
   json entities = json::array();
   const double altitude = scenario.domain.dims == 3 ? scenario.domain.altitude : 0.0;
-  if (with_regions && !frame.regions.owner.empty()) {
+  if (with_regions && !frame.regions().owner.empty()) {
     // Z^1 as one flat box per horizontal run of cells with the same owner.
     json regions = entity("regions", frame.time);
     const Grid& grid = scenario.grid;
     const auto slice = map_slice(scenario);
-    const auto& owner = frame.regions.owner.front();
+    const auto& owner = frame.regions().owner.front();
     const int nx = grid.cells()[0], ny = grid.cells()[1];
     const double hx = grid.cell_size(0), hy = scenario.domain.dims > 1 ? grid.cell_size(1) : 0.2;
     if (owner.size() == grid.size()) {

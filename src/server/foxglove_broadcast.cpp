@@ -61,8 +61,8 @@ void FoxgloveBroadcast::request(FoxgloveClient& client, const std::string& text)
 
 FoxgloveTick FoxgloveBroadcast::begin_tick(const Frame& frame, const Scenario& scenario, std::uint64_t tick,
                                            double rate_hz) {
-  const bool regions_changed = !has_regions_ || frame.regions.version != regions_version_;
-  regions_version_ = frame.regions.version;
+  const bool regions_changed = !has_regions_ || frame.regions().version != regions_version_;
+  regions_version_ = frame.regions().version;
   has_regions_ = true;
   const bool scene_tick = tick % std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::lround(rate_hz / 2))) == 0;
   return FoxgloveTick(*this, frame, scenario, regions_changed, scene_tick);

@@ -7,7 +7,7 @@ namespace ef::server {
 
 PageTick PageBroadcast::begin_tick(const Station& station, const Frame& frame, const Scenario& scenario) {
   live_.advance(frame, scenario);
-  regions_.update(frame.regions, scenario, frame.generation);
+  regions_.update(frame.regions(), scenario, frame.generation);
   return PageTick(station, frame, *this);
 }
 

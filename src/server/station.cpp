@@ -225,7 +225,11 @@ Frame Station::frame() {
   std::lock_guard lock(mutex_);
   collect_log();
   Frame frame = snapshot();
-  frame.regions = mission_->regions();
+  if (!regions_ || regions_generation_ != generation_ || regions_->version != mission_->regions_version()) {
+    regions_ = std::make_shared<const sim::RegionsView>(mission_->regions());
+    regions_generation_ = generation_;
+  }
+  frame.shared_regions = regions_;
   frame.log.swap(log_);
   return frame;
 }

@@ -63,8 +63,15 @@ struct Frame {
   std::vector<sim::VehicleView> vehicles;
   std::vector<sim::EventView> events;
   sim::MissionMetrics metrics;
-  sim::RegionsView regions;
+  // The regions, shared with the station until they change: a frame takes them without a copy (at 1000 x
+  // 1000 cells and M = 3 a copy is 12 MB, and was most of a frame's cost under the lock).
+  std::shared_ptr<const sim::RegionsView> shared_regions;
   std::vector<std::string> log;  // event-log lines since the previous frame
+
+  const sim::RegionsView& regions() const {
+    static const sim::RegionsView none{};
+    return shared_regions ? *shared_regions : none;
+  }
 };
 
 // The speeds the page offers (issue 6): x1, x2, x5, x10 and as fast as possible (0).
@@ -112,6 +119,9 @@ class Station {
   std::shared_ptr<const Scenario> scenario_;
   std::unique_ptr<sim::Mission> mission_;
   std::uint64_t generation_ = 1;
+  // The mission's regions as last taken, and the generation and version they are of.
+  std::shared_ptr<const sim::RegionsView> regions_;
+  std::uint64_t regions_generation_ = 0;
   bool paused_ = false;
   double speed_ = 1.0;
   std::string error_;

@@ -517,4 +517,6 @@ RegionsView Mission::regions() const {
   return m.regions_cache;
 }
 
+std::uint64_t Mission::regions_version() const { return impl_->group.regions_version(); }
+
 }  // namespace ef::sim

@@ -136,6 +136,8 @@ class Mission {
   std::vector<EventView> events() const;
   MissionMetrics metrics() const;
   RegionsView regions() const;
+  // Their version, without a copy (it changes whenever regions() would differ).
+  std::uint64_t regions_version() const;
 
   // Additions beyond the ground station's contract:
   // The coverage bound: J_exp with travel-time cost f_i(x) = x / max_speed for the whole fleet at its

@@ -194,7 +194,7 @@ std::vector<std::vector<std::int32_t>> expected_regions(const Frame& frame, cons
   int k = 0;
   if (grid.dims() == 3) k = std::clamp(static_cast<int>((scenario.domain.altitude - grid.lo()[2]) / grid.cell_size(2)), 0, grid.cells()[2] - 1);
   std::vector<std::vector<std::int32_t>> out;
-  for (const auto& level : frame.regions.owner) {
+  for (const auto& level : frame.regions().owner) {
     std::vector<std::int32_t> cells;
     for (int j = 0; j < grid.cells()[1]; ++j)
       for (int i = 0; i < grid.cells()[0]; ++i) cells.push_back(level.empty() ? -1 : level[grid.index(i, j, k)]);
@@ -242,7 +242,7 @@ void expect_holds_frame(const TestClient& client, const Frame& frame, const Scen
     }
   }
   ASSERT_TRUE(client.page.has_regions());
-  EXPECT_EQ(client.page.regions_version(), frame.regions.version) << "tick " << tick;
+  EXPECT_EQ(client.page.regions_version(), frame.regions().version) << "tick " << tick;
   EXPECT_TRUE(client.page.regions() == expected_regions(frame, scenario)) << "tick " << tick << ": regions differ";
 }
 
@@ -337,7 +337,7 @@ TEST(PageFeed, RegionsDifferenceFromOlderVersions) {
     }
     coder.update(view, scenario, 1);
     Frame frame;
-    frame.regions = view;
+    frame.shared_regions = std::make_shared<const sim::RegionsView>(view);
     history.push_back(expected_regions(frame, scenario));
   }
   const std::uint64_t now = kRegionsChangesKept + 4;
