@@ -55,6 +55,11 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(Threads REQUIRED)
+# The process's one thread pool (core/parallel.hpp): Debian's oneTBB. Not under ThreadSanitizer, where the
+# pool's parts run on threads of their own (core/parallel.cpp says why).
+if(NOT EVENTFLEET_TSAN)
+  find_package(TBB REQUIRED)
+endif()
 if(EVENTFLEET_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

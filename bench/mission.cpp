@@ -1,14 +1,18 @@
 // The whole mission's speed: 100 UAVs on a 200 x 200 grid, M = 3, Poisson events, everything included
 // (dynamics, control, avoidance, planning, re-coverage), against the dynamics-only floor of the same
 // fleet in the same run; and one re-coverage call warm-started against a cold multi-start optimisation.
-// The simulated span is the benchmark argument (the issue's target: 3600 s at >= 20x real time).
+// The simulated span is the first benchmark argument (issue 14's target: 3600 s at >= 50x real time on one
+// thread, >= 100x on two), the threads that step the flight stacks the second: the 1-thread run is the
+// baseline of the others (counter speedup_vs_1_thread: its wall time over theirs).
 // BM_Mission1000 is the scale case of issue 14: 1000 UAVs on 1000 x 1000 cells, M = 3, 20 s here and
 // 600 s (ten simulated minutes) as its long size, with each block's time and the peak resident memory.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <ctime>
+#include <map>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -27,6 +31,19 @@ double thread_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// CPU time of the whole process (s): every thread of the pool (core/parallel.hpp) counted.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The 1-thread runs' wall time inside advance() (s), by fleet and span: the baseline of the others.
+std::map<std::pair<std::string, long>, double>& one_thread_wall() {
+  static std::map<std::pair<std::string, long>, double> walls;
+  return walls;
 }
 
 // The benchmarks' fleets: a square of `side` m in `cells` a side, one uniform level and two Gaussian hot
@@ -73,22 +90,30 @@ ef::Scenario fleet1000() {
   return fleet({"fleet1000", 1000, 250, 1000, {0.6, 0.3, 0.1}, {75, 175}, {175, 75}, 40, 32, 4, 7.7});
 }
 
-// One mission over the benchmark's span, with the mission's own clock per block.
+// One mission over the benchmark's span on range(1) threads, with the mission's own clock per block.
 void run_mission(benchmark::State& state, const ef::Scenario& sc) {
   const double span = static_cast<double>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
-    const double cpu0 = thread_cpu_seconds();
+    const double cpu0 = thread_cpu_seconds(), process0 = process_cpu_seconds();
     ef::sim::MissionOptions options;
     options.record_trajectory = false;
     options.duration = span;
+    options.threads = threads;
     ef::sim::Mission mission(sc, options);
     while (!mission.finished()) mission.advance(10.0);
-    const double cpu = thread_cpu_seconds() - cpu0;
+    const double cpu = thread_cpu_seconds() - cpu0, process_cpu = process_cpu_seconds() - process0;
     const auto t = mission.block_times();
     const auto m = mission.metrics();
     state.counters["real_time_factor"] = m.real_time_factor;  // simulated s per wall s inside advance()
-    state.counters["cpu_real_time_factor"] = span / cpu;     // simulated s per CPU s, construction included
-    state.counters["cpu_s"] = cpu;
+    state.counters["cpu_real_time_factor"] = span / cpu;     // simulated s per CPU s of this thread, construction included
+    state.counters["cpu_s"] = cpu;                           // this thread's
+    state.counters["process_cpu_s"] = process_cpu;           // every thread's (the pool's workers too)
+    state.counters["wall_s"] = t.total;                      // inside advance()
+    auto& baseline = one_thread_wall();
+    const auto key = std::make_pair(sc.name, static_cast<long>(span));
+    if (threads == 1) baseline[key] = t.total;
+    else if (baseline.count(key) && t.total > 0.0) state.counters["speedup_vs_1_thread"] = baseline[key] / t.total;
     state.counters["dynamics_s"] = t.dynamics;
     state.counters["following_s"] = t.following;
     state.counters["avoidance_s"] = t.avoidance;
@@ -108,10 +133,26 @@ void run_mission(benchmark::State& state, const ef::Scenario& sc) {
 }
 
 void BM_Mission100(benchmark::State& state) { run_mission(state, fleet100()); }
-BENCHMARK(BM_Mission100)->Arg(60)->Arg(3600)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Mission100)
+    ->ArgNames({"", "threads"})
+    ->Args({60, 1})
+    ->Args({60, 2})
+    ->Args({3600, 1})
+    ->Args({3600, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_Mission1000(benchmark::State& state) { run_mission(state, fleet1000()); }
-BENCHMARK(BM_Mission1000)->Arg(20)->Arg(600)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Mission1000)
+    ->ArgNames({"", "threads"})
+    ->Args({20, 1})
+    ->Args({20, 2})
+    ->Args({600, 1})
+    ->Args({600, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // Baseline: the same 100 flight stacks hovering, nothing else: the floor of any full-dynamics fleet.
 void BM_DynamicsOnly100(benchmark::State& state) {

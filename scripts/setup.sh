@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libboost-graph-dev
   libwebsocketpp-dev libasio-dev nodejs chromium
   libzstd-dev liblz4-dev
+  libtbb-dev
   openmpi-bin libopenmpi-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, twice: a Release build, then a Debug build under ASan and UBSan; then the parts
-# that run threads (the coverage kernel, the sweep's pool, the server) under ThreadSanitizer, and each
+# that run threads (the coverage kernel, the fleet's flight stacks, the sweep's pool, the server) under
+# ThreadSanitizer (where core/parallel.cpp runs its parts on threads of their own), and each
 # libFuzzer harness for a bounded time (EVENTFLEET_FUZZ_SECONDS, default 60; fuzz/README.md).
 # Installs what it needs first (scripts/setup.sh); warnings are errors in the gcc builds.
 set -euo pipefail
@@ -18,10 +19,10 @@ for config in release asan; do
     ctest --test-dir "build/$config" --output-on-failure --parallel "$(nproc)" --timeout 900
 done
 echo "== tsan: build" >&2
-scripts/build.sh tsan test_coverage test_sweep test_server eventfleet
+scripts/build.sh tsan test_coverage test_sweep test_server test_sim eventfleet
 echo "== tsan: test" >&2
 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
-  ctest --test-dir build/tsan --output-on-failure --timeout 900 -R '^(coverage|sweep|server|server_foxglove)$'
+  ctest --test-dir build/tsan --output-on-failure --timeout 900 -R '^(coverage|sweep|server|server_foxglove|sim_threads)$'
 echo "== fuzz" >&2
 scripts/fuzz.sh "${EVENTFLEET_FUZZ_SECONDS:-60}"
 echo "all tests passed (release, asan, tsan, fuzz)" >&2

@@ -21,7 +21,10 @@ function(ef_library name dir)
   set_property(GLOBAL APPEND PROPERTY EF_LIBRARIES ef_${name})
 endfunction()
 
-ef_library(core       core                  Eigen3::Eigen fmt::fmt)   # value types: no file format in here
+ef_library(core       core                  Eigen3::Eigen fmt::fmt Threads::Threads)   # value types: no file format in here
+if(NOT EVENTFLEET_TSAN)
+  target_link_libraries(ef_core PRIVATE TBB::tbb)  # core/parallel.cpp's pool
+endif()
 ef_library(scenario   scenario              ef_core)                  # reading scenario files
 target_link_libraries(ef_scenario PRIVATE yaml-cpp)
 ef_library(coverage   group/coverage        ef_core Threads::Threads)

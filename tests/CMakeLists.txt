@@ -43,6 +43,10 @@ ef_test(track      ef_sim)   # Figs. 10-11, swaps N = 2..32, random crossings (s
 ef_test(io         ef_io ef_core PkgConfig::ZSTD PkgConfig::LZ4)   # the figures; MCAP, read back with zstd and lz4
 ef_test(group      ef_group ef_dispatch ef_core)
 ef_test(sim        ef_sim)
+if(EVENTFLEET_TSAN)
+  # The fleet's threads alone, for the ThreadSanitizer step of scripts/test.sh (the whole suite is too slow there).
+  add_test(NAME sim_threads COMMAND test_sim --gtest_filter=MissionThreads.* WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 ef_test(sweep      ef_sweep ef_sim ef_core)   # sweep files, the table, resuming, the run pool
 ef_test(cli        ef_core)   # end-to-end: runs the real eventfleet binary
 if(EVENTFLEET_MPI)

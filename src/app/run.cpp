@@ -53,6 +53,7 @@ void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet) {
   request.mcap_compression = compression_from_name(args.mcap_compression);
   request.progress = args.quiet ? nullptr : &std::cerr;
   request.fleet = fleet;
+  request.threads = args.threads;
   const commands::RunOutcome outcome = commands::run_mission(scenario, request);
   const auto& metrics = outcome.metrics;
   const auto& events = outcome.events;
@@ -109,6 +110,10 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
       ->type_name("FILE");
   sub->add_option("--mcap-compression", args->mcap_compression, "the MCAP file's chunk compression (default zstd)")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+  sub->add_option("--threads", args->threads,
+                  "threads that step the flight stacks (0, the default: one per hardware thread; the result is the "
+                  "same for any)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 void add_run_command(CLI::App& root, int& exit_code) {

@@ -21,9 +21,10 @@ struct RunArgs {
   bool quiet = false;
   std::string mcap;  // --mcap FILE (docs/mcap.md)
   std::string mcap_compression = "zstd";
+  int threads = 0;  // --threads: the flight stacks' (0: every hardware thread)
 };
 
-// --json, --out, --policy, --queue, --duration, --quiet, --mcap, --mcap-compression.
+// --json, --out, --policy, --queue, --duration, --quiet, --mcap, --mcap-compression, --threads.
 void add_run_options(CLI::App* sub, RunArgs& args);
 // Flies the mission (`fleet`: null for the in-process fleet) and prints it as `run` does.
 void run_and_print(const RunArgs& args, const commands::FleetFactory& fleet);

@@ -51,6 +51,8 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   options.record_trajectory = !request.out.empty();
   options.record_flights = true;  // for the summary's wait_breakdown
   options.duration = request.duration;
+  if (request.threads < 0) throw InputError("--threads: must be a whole number >= 0 (0: every hardware thread)");
+  options.threads = request.threads;
   sim::Mission mission(scenario, options, request.fleet ? request.fleet(scenario) : nullptr);
   const int dims = scenario.domain.dims;
 

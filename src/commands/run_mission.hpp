@@ -35,6 +35,7 @@ struct RunRequest {
   io::mcap::Compression mcap_compression = io::mcap::Compression::zstd;
   std::ostream* progress = nullptr;  // a progress line every 2 s of wall time
   FleetFactory fleet;                // `eventfleet fleet`: one process per UAV
+  int threads = 0;                   // the in-process fleet's (MissionOptions::threads); 0: every hardware thread
 };
 
 struct RunOutcome {

@@ -86,6 +86,17 @@ class FleetLink {
   virtual void begin_period(double t, PeriodReport& report) = 0;
   // One 1 ms step of every vehicle flying this period (controllers and dynamics).
   virtual void step() = 0;
+  // `count` steps within one control period, as `count` calls of step(). With `positions`: the true
+  // position of each vehicle of `flying` (the period's report's) after each step, positions[s * flying.size()
+  // + k] after step s. One call lets a fleet step each vehicle through the period on its own (local_fleet.hpp).
+  virtual void step_period(int count, const std::vector<std::size_t>& flying, std::vector<Vec3>* positions) {
+    if (positions) positions->clear();
+    for (int s = 0; s < count; ++s) {
+      step();
+      if (positions)
+        for (const std::size_t v : flying) positions->push_back(position(v));
+    }
+  }
   // A flying vehicle's true position after the last step().
   virtual Vec3 position(std::size_t v) const = 0;
 

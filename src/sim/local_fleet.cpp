@@ -1,9 +1,13 @@
 // The Individual Systems in one process (local_fleet.hpp).
 #include "sim/local_fleet.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <chrono>
+#include <utility>
 
 #include "core/frame.hpp"
+#include "core/parallel.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
 #include "sim/fault_margin.hpp"
 
@@ -12,6 +16,20 @@ namespace ef::sim {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The fewest vehicles a part of step() is given: one vehicle's step takes about 0.1 us, and handing a part
+// to another thread about 1 us, so smaller fleets step on the calling thread alone.
+constexpr std::size_t kVehiclesPerPart = 8;
+
+// The parts of n flying vehicles on up to `threads` threads, and part p of them: consecutive vehicles, as
+// even as can be. Which part a vehicle falls in changes nothing it computes.
+int part_count(std::size_t n, std::size_t threads) {
+  return static_cast<int>(std::clamp<std::size_t>(n / kVehiclesPerPart, 1, threads));
+}
+std::pair<std::size_t, std::size_t> part_range(std::size_t n, int parts, int part) {
+  const auto p = static_cast<std::size_t>(part), of = static_cast<std::size_t>(parts);
+  return {n * p / of, n * (p + 1) / of};
+}
 }  // namespace
 
 individual::IndividualConfig fleet_individual_config(const Scenario& sc, std::shared_ptr<const FreeSpace> space) {
@@ -46,13 +64,15 @@ avoidance::AvoidanceConfig mission_avoidance(const Scenario& sc) {
 }
 
 LocalFleet::LocalFleet(const Scenario& sc, std::shared_ptr<const FreeSpace> space,
-                       const avoidance::AvoidanceConfig& avoidance)
-    : planner_(sc.grid, flight_frame(sc.domain), space), filter_(avoidance, space) {
+                       const avoidance::AvoidanceConfig& avoidance, int threads)
+    : planner_(sc.grid, flight_frame(sc.domain), space), filter_(avoidance, space, threads),
+      threads_(resolve_threads(threads)) {
   const auto config = fleet_individual_config(sc, space);
   uavs_.reserve(sc.vehicles.size());
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i)
     uavs_.emplace_back(static_cast<int>(i), sc.vehicles[i].id, config, to_flight(sc, sc.vehicles[i].start));
   last_command_.resize(uavs_.size());
+  batches_.resize(static_cast<std::size_t>(threads_));
 }
 
 std::optional<GoalOutcome> LocalFleet::set_goal(const Goal& goal) {
@@ -82,17 +102,23 @@ void LocalFleet::begin_period(double t, PeriodReport& report) {
   passive_.resize(n);
   ids_.resize(n);
   commands_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t v = flying_[k];
-    // The safety filter works on what each UAV measures of itself and sends its neighbours (sensing).
-    states_[k] = uavs_[v].measured_state();
-    setpoints_[k] = uavs_[v].control();
-    // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
-    // So does one that its watchdog holds or whose link is down.
-    passive_[k] = uavs_[v].obeys_setpoints() ? 0 : 1;
-    ids_[k] = states_[k].vehicle;
-    commands_[k] = passive_[k] == 0 ? last_command_[v].value_or(states_[k].velocity) : states_[k].velocity;
-  }
+  // Each UAV's path follower on its own, in parts as step_period() cuts the fleet: a follower reads and
+  // writes its own UAV alone.
+  const int parts = part_count(n, batches_.size());
+  run_parts(parts, [&](int part) {
+    const auto [begin, end] = part_range(n, parts, part);
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t v = flying_[k];
+      // The safety filter works on what each UAV measures of itself and sends its neighbours (sensing).
+      states_[k] = uavs_[v].measured_state();
+      setpoints_[k] = uavs_[v].control();
+      // A landing UAV flies its descent whatever it is told: its neighbours keep the distance alone.
+      // So does one that its watchdog holds or whose link is down.
+      passive_[k] = uavs_[v].obeys_setpoints() ? 0 : 1;
+      ids_[k] = states_[k].vehicle;
+      commands_[k] = passive_[k] == 0 ? last_command_[v].value_or(states_[k].velocity) : states_[k].velocity;
+    }
+  });
   unfiltered_ = setpoints_;
   times_.following += seconds_since(t0);
   t0 = Clock::now();
@@ -116,13 +142,35 @@ void LocalFleet::begin_period(double t, PeriodReport& report) {
   }
 }
 
-void LocalFleet::step() {
-  // Vehicles that are landing ignore set-points but still fly their descent. The controllers one by one,
-  // then the physics of the whole fleet together, four vehicles at a time (the same result).
-  batch_vehicles_.clear();
-  batch_quads_.clear();
-  batch_commands_.clear();
-  for (std::size_t k = 0; k < flying_.size(); ++k) {
+void LocalFleet::step_period(int count, const std::vector<std::size_t>& flying, std::vector<Vec3>* positions) {
+  // The fleet in `parts` runs of consecutive flying vehicles, as even as can be, each stepped through the
+  // `count` steps on its own: what a part computes does not depend on the others. One hand-over per period,
+  // not per step: a 1 ms step of 100 vehicles takes about 10 us, and handed over step by step the pool's
+  // other thread took almost none of them (bench_mission: the process's CPU time was the main thread's).
+  assert(flying.size() == flying_.size());
+  (void)flying;  // the period's: flying_
+  const std::size_t n = flying_.size();
+  if (positions) positions->resize(static_cast<std::size_t>(count) * n);
+  const int parts = part_count(n, batches_.size());
+  run_parts(parts, [&](int part) {
+    const auto [begin, end] = part_range(n, parts, part);
+    for (int s = 0; s < count; ++s) {
+      step_part(begin, end, batches_[static_cast<std::size_t>(part)]);
+      if (!positions) continue;
+      Vec3* after = positions->data() + static_cast<std::size_t>(s) * n;
+      for (std::size_t k = begin; k < end; ++k) after[k] = uavs_[flying_[k]].state().position;
+    }
+  });
+}
+
+// One step of the flying vehicles [begin, end): the controllers one by one, then their physics together,
+// four vehicles at a time (the same result as one by one). Vehicles that are landing ignore set-points
+// but still fly their descent.
+void LocalFleet::step_part(std::size_t begin, std::size_t end, Batch& batch) {
+  batch.vehicles.clear();
+  batch.quads.clear();
+  batch.commands.clear();
+  for (std::size_t k = begin; k < end; ++k) {
     auto& uav = uavs_[flying_[k]];
     if (!uav.begin_step(setpoints_[k])) continue;
     auto& stack = uav.flight_stack();
@@ -131,13 +179,13 @@ void LocalFleet::step() {
       stack.end_step();
       continue;
     }
-    batch_vehicles_.push_back(flying_[k]);
-    batch_quads_.push_back(&stack.physics());
-    batch_commands_.push_back(&stack.rotor_command());
+    batch.vehicles.push_back(flying_[k]);
+    batch.quads.push_back(&stack.physics());
+    batch.commands.push_back(&stack.rotor_command());
   }
-  vehicle::step_quadcopters(batch_quads_.data(), batch_commands_.data(), batch_quads_.size(),
+  vehicle::step_quadcopters(batch.quads.data(), batch.commands.data(), batch.quads.size(),
                             control::FlightStack::step_seconds);
-  for (const std::size_t v : batch_vehicles_) uavs_[v].end_step();
+  for (const std::size_t v : batch.vehicles) uavs_[v].end_step();
 }
 
 }  // namespace ef::sim

@@ -1,6 +1,11 @@
 // The Individual Systems in the mission's own process (fleet_link.hpp): every UAV's Individual System,
 // the safety filter across the fleet in one call (the batched form of each UAV's own filter, the same
 // result: tests/avoidance/vehicle_filter_test.cpp), and the fleet's physics four vehicles at a time.
+// The path followers, the filter's last step (safety_filter.hpp) and the flight stacks run on the process's
+// pool (core/parallel.hpp), the fleet cut into contiguous runs of vehicles, the flight stacks each run
+// through the whole control period at once (step_period): within a period a vehicle's step reads only its
+// own state and its period's set-point and writes only itself, and a follower only its own UAV, so the
+// result is the same on any number of threads (tests/sim/threads_test.cpp).
 #pragma once
 
 #include <memory>
@@ -20,8 +25,10 @@ namespace ef::sim {
 class LocalFleet final : public FleetLink {
  public:
   // `avoidance`: the filter's configuration (the scenario's, with its fault margin).
+  // `threads`: how many threads step the flight stacks (0: every hardware thread); any number flies the
+  // same mission, bit for bit.
   LocalFleet(const Scenario& scenario, std::shared_ptr<const FreeSpace> space,
-             const avoidance::AvoidanceConfig& avoidance);
+             const avoidance::AvoidanceConfig& avoidance, int threads = 1);
 
   std::size_t size() const override { return uavs_.size(); }
   const std::string& id(std::size_t v) const override { return uavs_[v].id(); }
@@ -46,7 +53,8 @@ class LocalFleet final : public FleetLink {
   }
 
   void begin_period(double t, PeriodReport& report) override;
-  void step() override;
+  void step() override { step_period(1, flying_, nullptr); }
+  void step_period(int count, const std::vector<std::size_t>& flying, std::vector<Vec3>* positions) override;
   Vec3 position(std::size_t v) const override { return uavs_[v].state().position; }
   LinkTimes times() const override { return times_; }
 
@@ -63,9 +71,16 @@ class LocalFleet final : public FleetLink {
   std::vector<Vec3> commands_;         // per flying UAV: what its position loop commands now
   // Per vehicle: the velocity its last filtered set-point commands, while it flies them (not landing).
   std::vector<std::optional<Vec3>> last_command_;
-  std::vector<std::size_t> batch_vehicles_;
-  std::vector<vehicle::Quadcopter*> batch_quads_;
-  std::vector<const vehicle::RotorVector*> batch_commands_;
+  // One step's batch of physics per part of the fleet (step()): each part's own, so that parts can run
+  // at the same time.
+  struct Batch {
+    std::vector<std::size_t> vehicles;
+    std::vector<vehicle::Quadcopter*> quads;
+    std::vector<const vehicle::RotorVector*> commands;
+  };
+  void step_part(std::size_t begin, std::size_t end, Batch& batch);
+  int threads_;
+  std::vector<Batch> batches_;
   LinkTimes times_;
 };
 

@@ -34,6 +34,8 @@ namespace {
 constexpr int kGroupPeriod = 100;   // steps (ms): the Group System runs at 10 Hz
 constexpr int kControlPeriod = kStepsPerControlPeriod;  // the path follower and avoidance at 100 Hz
 constexpr int kSamplePeriod = 20;   // metrics and trajectory at 50 Hz (cli.md: at least 50 samples/s)
+// step_period() steps a control period at once: samples and group ticks fall between periods, never in one.
+static_assert(kSamplePeriod % kControlPeriod == 0 && kGroupPeriod % kControlPeriod == 0);
 // Without a duration the mission ends when every event is served or rejected (cli.md), once the free UAVs
 // have settled at their coverage targets, or this long after the last event was done if they cannot.
 constexpr double kSettleCap = 60.0;  // s
@@ -101,6 +103,7 @@ struct Mission::Impl {
   std::vector<Vec3> positions;
   std::vector<std::uint8_t> counted;
   std::vector<Vec3> watch_positions, watch_velocities;
+  std::vector<Vec3> period_positions;  // step_period(): the flying vehicles' positions after each step
   std::vector<std::uint8_t> watch_counted;
 
   Impl(const Scenario& scenario, const MissionOptions& opts, std::unique_ptr<FleetLink> remote)
@@ -109,7 +112,7 @@ struct Mission::Impl {
         space(mission_space(sc)),
         avoid(mission_avoidance(sc)),
         group(sc, group_options(sc, opts, avoid)),
-        fleet(remote ? std::move(remote) : std::make_unique<LocalFleet>(sc, space, avoid)),
+        fleet(remote ? std::move(remote) : std::make_unique<LocalFleet>(sc, space, avoid, opts.threads)),
         source(sc),
         meter(vehicle_starts(sc), sc.vehicle.separation, opts.record_trajectory),
         watch(sc.vehicle.separation, 30.0, kControlPeriod * control::FlightStack::step_seconds) {
@@ -322,6 +325,29 @@ struct Mission::Impl {
     if (steps % kSamplePeriod == 0) sample();
   }
 
+  // A whole control period (steps is at a period's start): the same as kControlPeriod calls of
+  // step_once(), with the fleet's steps in one call, so that each vehicle can be stepped through the period
+  // on its own (sim/local_fleet.hpp). Nothing between two steps of a period reaches a vehicle: the
+  // separation watch only reads the positions, and the samples fall at the period's end.
+  void step_period() {
+    if (steps % kGroupPeriod == 0) group_tick();
+    control_tick();
+    const bool watching = !watch.idle();  // its pairs are listed at the control tick
+    const auto t0 = Clock::now();
+    fleet->step_period(kControlPeriod, period.flying, watching ? &period_positions : nullptr);
+    times.dynamics += seconds_since(t0);
+    const std::size_t n = period.flying.size();
+    for (int s = 0; s < kControlPeriod; ++s) {
+      if (watching) {
+        const Vec3* after = period_positions.data() + static_cast<std::size_t>(s) * n;
+        for (std::size_t k = 0; k < n; ++k) watch_positions[period.flying[k]] = after[k];
+        watch.measure(watch_positions);
+      }
+      ++steps;
+      if (steps % kSamplePeriod == 0) sample();
+    }
+  }
+
   bool all_settled() const {
     const auto& rec = group.vehicles();
     for (std::size_t i = 0; i < fleet->size(); ++i)
@@ -378,9 +404,16 @@ void Mission::advance(double seconds) {
   Impl& m = *impl_;
   const auto t0 = Clock::now();
   const auto n = static_cast<std::int64_t>(std::llround(seconds / control::FlightStack::step_seconds));
-  for (std::int64_t k = 0; k < n && !m.closed; ++k) {
-    m.step_once();
-    if (m.steps % kGroupPeriod == 0 && m.finished_now()) m.close();
+  for (std::int64_t k = 0; k < n && !m.closed;) {
+    // Whole control periods where they fit (the same steps, faster), single steps where they do not.
+    if (m.steps % kControlPeriod == 0 && n - k >= kControlPeriod) {
+      m.step_period();
+      k += kControlPeriod;
+    } else {
+      m.step_once();
+      ++k;
+    }
+    if (m.steps % kGroupPeriod == 0 && m.finished_now()) m.close();  // periods never straddle a group tick
   }
   m.times.total += seconds_since(t0);
 }

@@ -90,6 +90,9 @@ struct MissionOptions {
   bool hold_partial = false;
   // Overrides the scenario's duration (simulated seconds), e.g. for a short check of a long scenario.
   std::optional<double> duration;
+  // Threads that step the in-process fleet's flight stacks (sim/local_fleet.hpp); 0: every hardware
+  // thread. Any number flies the same mission, bit for bit (tests/sim/threads_test.cpp).
+  int threads = 1;
 };
 
 // Wall-clock seconds spent per block so far (for the progress line and the benchmark; never part of a

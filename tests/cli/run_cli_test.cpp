@@ -1,12 +1,14 @@
 // End to end: the real `eventfleet run` on the scenario files (cli.md): the built-in Fig. 8 equals its
 // scenario file and is byte-identical run to run, the summary's invariants hold on every scenario and
-// policy, --out writes the figures and tables, and bad input exits 2.
+// policy, --out writes the figures and tables, --threads changes no byte of the document or the
+// trajectory, and bad input exits 2.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <sys/wait.h>
@@ -83,11 +85,41 @@ TEST(RunCommand, WritesTheFiguresAndTables) {
   std::filesystem::remove_all(dir);
 }
 
+// 32 UAVs with every kind of fault, their flight stacks and followers on 1, 2 and 3 threads: the same
+// document and the same trajectory.csv, byte for byte (sim/local_fleet.hpp).
+TEST(RunCommand, AnyThreadCountWritesTheSameBytes) {
+  const std::string scenario = std::string(EVENTFLEET_SOURCE_DIR) + "/tests/scenarios/faults/fleet32-faults.yaml";
+  const auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  std::string document, trajectory;
+  for (const int threads : {1, 2, 3}) {
+    const auto dir = std::filesystem::temp_directory_path() / ("eventfleet_run_threads_" + std::to_string(threads));
+    std::filesystem::remove_all(dir);
+    int status = 0;
+    const auto out = run_command(scenario + " --json --quiet --threads " + std::to_string(threads) + " --out " + dir.string(), status);
+    ASSERT_EQ(status, 0);
+    const auto csv = read(dir / "trajectory.csv");
+    std::filesystem::remove_all(dir);
+    ASSERT_GT(csv.size(), 100000u);  // 32 UAVs at 50 Hz for 20 s
+    if (threads == 1) {
+      document = out;
+      trajectory = csv;
+      continue;
+    }
+    EXPECT_EQ(out, document) << threads << " threads";
+    EXPECT_TRUE(csv == trajectory) << threads << " threads: trajectory.csv differs";
+  }
+}
+
 TEST(RunCommand, BadInputExitsTwo) {
   int status = 0;
   run_command("/nonexistent/scenario.yaml", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
   run_command("--policy nonsense", status);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  run_command("--threads -1", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
 

@@ -1,5 +1,6 @@
 // The coverage kernel and its threads: the grid cut into tasks (the row sweep's tiles, or the
-// travel_time tree's nodes), the culling both share, and the tasks run by guided self-scheduling.
+// travel_time tree's nodes), the culling both share, and the tasks run by guided self-scheduling on the
+// process's pool (core/parallel.hpp).
 #include "group/coverage/coverage_cost.hpp"
 
 #include <algorithm>
@@ -8,8 +9,8 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 
+#include "core/parallel.hpp"
 #include "group/coverage/detail/check_positions.hpp"
 #include "group/coverage/detail/geodesic_cost.hpp"
 #include "group/coverage/detail/kernel_impl.hpp"
@@ -158,8 +159,9 @@ CoverageEvaluation CoverageKernel::Impl::evaluate(const std::vector<Vec3>& posit
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
   std::vector<TaskResult> results(tasks.size());
-  // Starting a thread costs about 0.1 ms here, a grid of 2^17 cells about 1 ms: smaller grids get
-  // fewer threads (300 x 300 cells ran at 0.26 ms on one thread and 0.5 ms on two).
+  // A grid of 2^17 cells takes about 1 ms: smaller grids get fewer threads. Measured when each
+  // evaluation started threads of its own (about 0.1 ms each; 300 x 300 cells ran at 0.26 ms on one
+  // thread and 0.5 ms on two); the pool's hand-over is cheaper, and the bound was kept.
   const auto by_size = static_cast<int>(std::min<std::size_t>(std::max<std::size_t>(1, problem.grid.size() >> 17), 1 << 16));
   const int nthreads = std::min({threads, static_cast<int>(tasks.size()), by_size});
   // Guided self-scheduling: each grab takes a contiguous block of the remaining tasks, 1/(2 threads)
@@ -181,14 +183,7 @@ CoverageEvaluation CoverageKernel::Impl::evaluate(const std::vector<Vec3>& posit
     }
   };
   std::atomic<std::size_t> next{0};
-  if (nthreads <= 1) {
-    worker(next);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < nthreads; ++t) pool.emplace_back(worker, std::ref(next));
-    worker(next);
-    for (auto& th : pool) th.join();
-  }
+  run_parts(nthreads, [&](int) { worker(next); });
   CoverageEvaluation ev;
   ev.gradient.assign(n, Vec3::Zero());
   ev.mass.assign(n, 0.0);

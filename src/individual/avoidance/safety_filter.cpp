@@ -7,14 +7,21 @@
 #include <numeric>
 #include <utility>
 
+#include "core/parallel.hpp"
 #include "individual/avoidance/neighbour_selection.hpp"
 #include "individual/avoidance/neighbourhood.hpp"
 #include "individual/avoidance/vehicle_filter.hpp"
 
 namespace ef::avoidance {
 
-SafetyFilter::SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space)
-    : config_(config), space_(std::move(space)) {
+namespace {
+// The fewest vehicles a part of the last step is given: one vehicle's filter takes well under a
+// microsecond, about what handing a part to another thread costs.
+constexpr std::size_t kVehiclesPerPart = 16;
+}  // namespace
+
+SafetyFilter::SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space, int threads)
+    : config_(config), space_(std::move(space)), threads_(resolve_threads(threads)) {
   assert_valid(config_);
 }
 
@@ -97,12 +104,23 @@ void SafetyFilter::filter(std::span<const VehicleState> states, std::span<Setpoi
     pass_begin_[n] = pass_.size();
     for (std::size_t i = 0; i < n; ++i) speed_scale_[i] = avoidance::pass_speed_scale(c, i, conflicts(i), fleet);
   }
-  // Step 3: the shift and the barrier.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (is_passive(i)) continue;  // it ignores its set-point: nothing to change
-    const Change change = filter_setpoint(c, i, list(i), conflicts(i), fleet, setpoints[i], offset_[i]);
-    modified_ += change != Change::none;
-    constrained_ += change == Change::constrained;
+  // Step 3: the shift and the barrier, each vehicle on its own (it reads the fleet's references, never
+  // the set-points being written), in parts of consecutive vehicles; the counts are summed afterwards.
+  const std::size_t parts = std::clamp<std::size_t>(n / kVehiclesPerPart, 1, static_cast<std::size_t>(threads_));
+  part_counts_.assign(parts, {0, 0});
+  run_parts(static_cast<int>(parts), [&](int part) {
+    const auto p = static_cast<std::size_t>(part);
+    auto& [modified, constrained] = part_counts_[p];
+    for (std::size_t i = n * p / parts; i < n * (p + 1) / parts; ++i) {
+      if (is_passive(i)) continue;  // it ignores its set-point: nothing to change
+      const Change change = filter_setpoint(c, i, list(i), conflicts(i), fleet, setpoints[i], offset_[i]);
+      modified += change != Change::none;
+      constrained += change == Change::constrained;
+    }
+  });
+  for (const auto& [modified, constrained] : part_counts_) {
+    modified_ += modified;
+    constrained_ += constrained;
   }
 }
 

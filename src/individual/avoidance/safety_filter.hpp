@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/free_space.hpp"
@@ -24,7 +25,9 @@ class SafetyFilter {
  public:
   // `space`: the walls every vehicle keeps its clearance from (a FreeSpace without walls: none). With
   // walls the barrier holds a lone vehicle too.
-  explicit SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space = nullptr);
+  // `threads`: how many threads filter the set-points (the last step, each vehicle's own; core/parallel.hpp);
+  // any number gives the same set-points, bit for bit.
+  explicit SafetyFilter(AvoidanceConfig config, std::shared_ptr<const FreeSpace> space = nullptr, int threads = 1);
 
   // Replaces, in place, every set-point that needs it: a vehicle in a passing manoeuvre gets its shifted
   // reference (position + offset, slowed velocity); a command that would still bring its vehicle too
@@ -81,6 +84,8 @@ class SafetyFilter {
   std::vector<std::size_t> pass_begin_;
   std::size_t modified_ = 0;
   std::size_t constrained_ = 0;
+  int threads_ = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> part_counts_;  // per part of step 3: (modified, constrained)
 };
 
 }  // namespace ef::avoidance
