@@ -18,7 +18,20 @@ EventHandling::EventHandling(const Grid& grid, DispatchConfig config, std::optio
       space_(space ? std::move(*space) : FreeSpace(grid, {}, 0.0)),
       open_(grid, space_.obstacles(), 0.0),
       config_(config),
-      field_(grid) {}
+      field_(grid),
+      graph_(std::make_shared<const GridGraph>(grid)),
+      components_(*graph_),
+      scratch_(grid.size(), 0) {}
+
+void EventHandling::grow_until(planning::FieldSearch& search, const std::vector<std::size_t>& cells, std::size_t want) {
+  std::size_t have = 0;
+  for (std::size_t c : cells) have += search.settled(c) ? 1 : 0;
+  while (have < want) {
+    const std::size_t c = search.settle_next();
+    if (c >= scratch_.size()) break;  // complete
+    have += scratch_[c];
+  }
+}
 
 std::vector<Vec3> EventHandling::place(const Vec3& centre, int uavs, const std::vector<Vec3>& claimed,
                                        double spacing) const {
@@ -237,15 +250,16 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       }
     }
     if (entry.field.empty()) {
-      for (const Vec3& s : entry.slots) entry.field.push_back(field_.compute(s));
+      for (const Vec3& s : entry.slots) entry.field.emplace_back(graph_, field_.nearest_free_cell(s));
     }
     std::vector<std::size_t> open;
     for (std::size_t s = 0; s < entry.slots.size(); ++s)
       if (entry.holder[s] < 0) open.push_back(s);
-    // Can enough UAVs in service reach this event at all?
+    // Can enough UAVs in service reach this event at all? (A travel field from the slot is finite at
+    // the UAV's cell exactly when the two cells are joined.)
     int reachable = 0;
     for (std::size_t v = 0; v < n; ++v)
-      if (fleet.active[v] && std::isfinite(entry.field[0][cell_of[v]])) ++reachable;
+      if (fleet.active[v] && components_.joined(entry.field[0].source(), cell_of[v])) ++reachable;
     if (reachable < entry.event.uavs) {
       out.rejected.emplace_back(entry.event.id, fmt::format("only {} UAVs in service can reach it, it needs {}",
                                                             reachable, entry.event.uavs));
@@ -254,12 +268,45 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
     }
     std::vector<std::size_t> usable;
     for (std::size_t v : candidates)
-      if (std::isfinite(entry.field[open[0]][cell_of[v]])) usable.push_back(v);
+      if (components_.joined(entry.field[open[0]].source(), cell_of[v])) usable.push_back(v);
     if (usable.empty()) {
       ++k;
       continue;
     }
-    auto travel = [&](std::size_t v, std::size_t s) { return entry.field[s][cell_of[v]] / config_.speed; };
+    // The fields are grown only as far as the assignment below can look (its result is that of whole
+    // fields, bit for bit). With at least as many usable UAVs as open slots: each open slot's field is
+    // grown until it has settled open.size() usable UAVs, and every field then to the farthest of those
+    // distances, R. Each slot then has open.size() UAVs within R, so a matching within R exists (Hall's
+    // condition) and the bottleneck B* is at most R; the bottleneck assignment's result depends only on
+    // the costs up to B* (the costs above it are capped off before the minimum sum), and a UAV beyond R
+    // counts as forbidden here, which changes no cost up to R. With fewer usable UAVs than open slots
+    // (`hold`), every usable UAV's cost to every open slot is needed: the fields grow until all are settled.
+    {
+      std::vector<std::size_t> cells;
+      for (std::size_t v : usable) cells.push_back(cell_of[v]);
+      for (std::size_t c : cells) ++scratch_[c];
+      if (usable.size() >= open.size()) {
+        double radius = 0.0;
+        std::vector<double> near;
+        for (std::size_t s : open) {
+          grow_until(entry.field[s], cells, open.size());
+          near.clear();
+          for (std::size_t c : cells)
+            if (entry.field[s].settled(c)) near.push_back(entry.field[s].distance(c));
+          if (near.size() < open.size()) {
+            radius = planning::unreachable;
+            break;
+          }
+          std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(open.size() - 1), near.end());
+          radius = std::max(radius, near[open.size() - 1]);
+        }
+        for (std::size_t s : open) entry.field[s].grow_to(radius);
+      } else if (config_.queue == QueuePolicy::hold) {
+        for (std::size_t s : open) grow_until(entry.field[s], cells, cells.size());
+      }
+      for (std::size_t c : cells) --scratch_[c];
+    }
+    auto travel = [&](std::size_t v, std::size_t s) { return entry.field[s].distance(cell_of[v]) / config_.speed; };
     std::vector<std::pair<std::size_t, std::size_t>> chosen;  // (vehicle, slot)
     if (usable.size() >= open.size()) {
       // All open slots filled now: candidates x slots, the m-th arrival as early as possible.

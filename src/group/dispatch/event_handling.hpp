@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -15,6 +17,8 @@
 #include "core/grid.hpp"
 #include "core/messages.hpp"
 #include "core/vec.hpp"
+#include "individual/planning/field_search.hpp"
+#include "individual/planning/grid_components.hpp"
 #include "individual/planning/travel_field.hpp"
 
 namespace ef::dispatch {
@@ -103,7 +107,8 @@ class EventHandling {
     Event event;
     std::vector<Vec3> slots;
     std::vector<int> holder;                // per slot: the vehicle on it, or -1 (open)
-    std::vector<std::vector<double>> field; // per slot: grid path lengths (cached while queued)
+    // Per slot: its travel field, grown as far as the dispatch has needed (kept while queued).
+    std::vector<planning::FieldSearch> field;
   };
   void insert(Entry entry);
   // Slots where the walls' clearance holds (space_), or, where that leaves no room even with nothing
@@ -114,7 +119,13 @@ class EventHandling {
   FreeSpace space_;
   FreeSpace open_;
   DispatchConfig config_;
+  // Grows `search` until `want` of the cells counted in scratch_ (a count per cell) are settled, or until
+  // it is complete.
+  void grow_until(planning::FieldSearch& search, const std::vector<std::size_t>& cells, std::size_t want);
   planning::TravelField field_;
+  std::shared_ptr<const GridGraph> graph_;
+  planning::GridComponents components_;
+  std::vector<std::uint32_t> scratch_;  // per cell, zero between calls
   std::vector<Entry> queue_;     // waiting for UAVs, in (time, id) order
   std::vector<Entry> assigned_;  // every slot held (kept for reopen and slots())
 };
