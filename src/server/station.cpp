@@ -32,6 +32,9 @@ constexpr double kFastChunk = 0.05;
 // UAVs the page got 3.5 frames a second (5.3 with it, both on a loaded two-core machine).
 constexpr auto kMaxHold = std::chrono::milliseconds(30);
 constexpr double kHoldStep = 0.01;
+// How often the clock publishes a frame for the broadcaster (station.hpp, frame()): the page's top rate
+// is 20 Hz.
+constexpr auto kPublishPeriod = std::chrono::milliseconds(40);
 // The mission's duration in a live session (simulated seconds: about 30 years).
 constexpr double kLiveDuration = 1e9;
 
@@ -78,6 +81,10 @@ void Station::rebuild(std::shared_ptr<const Scenario> scenario) {
   mission_ = std::make_unique<sim::Mission>(*scenario, mission_options, options_.fleet ? options_.fleet(*scenario) : nullptr);
   scenario_ = std::move(scenario);
   ++generation_;
+  {
+    std::lock_guard published(published_mutex_);
+    published_.reset();  // of the scenario before
+  }
   error_.clear();
   logged_stage_.clear();
   log_.push_back(fmt::format("t=0.0 s: scenario '{}' loaded ({} UAVs)", scenario_->name.empty() ? scenario_->source : scenario_->name,
@@ -129,6 +136,7 @@ void Station::run_clock() {
           std::cerr << "serve: simulation stopped: " << error_ << "\n";
         }
       }
+      if (Clock::now() - published_at_ >= kPublishPeriod) publish();
     }
     if (fast)
       std::this_thread::yield();
@@ -165,6 +173,7 @@ Frame Station::snapshot() const {
   frame.vehicles = mission_->vehicles();
   frame.events = mission_->events();
   frame.metrics = mission_->metrics();
+  frame.scenario = scenario_;
   return frame;
 }
 
@@ -221,8 +230,7 @@ void Station::collect_log() {
   }
 }
 
-Frame Station::frame() {
-  std::lock_guard lock(mutex_);
+Frame Station::take_frame() {
   collect_log();
   Frame frame = snapshot();
   if (!regions_ || regions_generation_ != generation_ || regions_->version != mission_->regions_version()) {
@@ -231,6 +239,37 @@ Frame Station::frame() {
   }
   frame.shared_regions = regions_;
   frame.log.swap(log_);
+  return frame;
+}
+
+void Station::publish() {
+  Frame frame = take_frame();
+  std::lock_guard lock(published_mutex_);
+  published_log_.insert(published_log_.end(), std::make_move_iterator(frame.log.begin()),
+                        std::make_move_iterator(frame.log.end()));
+  frame.log.clear();
+  published_ = std::move(frame);
+  published_at_ = std::chrono::steady_clock::now();
+}
+
+Frame Station::frame() {
+  if (running_) {
+    std::lock_guard published(published_mutex_);
+    if (published_) {
+      Frame frame = *published_;
+      frame.log.swap(published_log_);
+      return frame;
+    }
+  }
+  std::lock_guard lock(mutex_);
+  Frame frame = take_frame();
+  std::lock_guard published(published_mutex_);
+  // Lines taken with published frames come first; a published frame older than this one is dropped.
+  published_log_.insert(published_log_.end(), std::make_move_iterator(frame.log.begin()),
+                        std::make_move_iterator(frame.log.end()));
+  frame.log.swap(published_log_);
+  published_log_.clear();
+  published_.reset();
   return frame;
 }
 

@@ -67,6 +67,7 @@ struct Frame {
   // 1000 cells and M = 3 a copy is 12 MB, and was most of a frame's cost under the lock).
   std::shared_ptr<const sim::RegionsView> shared_regions;
   std::vector<std::string> log;  // event-log lines since the previous frame
+  std::shared_ptr<const Scenario> scenario;  // the scenario of `generation`
 
   const sim::RegionsView& regions() const {
     static const sim::RegionsView none{};
@@ -95,7 +96,11 @@ class Station {
   nlohmann::json state_json() const;
   // Everything static about the loaded scenario that the page draws: grid, obstacles, density.
   nlohmann::json scenario_json() const;
-  // The frame for the broadcasters; moves the pending event-log lines into it.
+  // The frame for the broadcasters; moves the pending event-log lines into it. While the clock runs, this
+  // is the frame it published last (at most kPublishPeriod plus one hold old, regions included), so that
+  // the broadcaster never waits for a simulation step nor computes the regions under the lock (at 1000
+  // UAVs a group tick with its re-coverage, or the regions, can take a few hundred milliseconds);
+  // without the clock (tests), it is taken now.
   Frame frame();
 
   std::uint64_t generation() const;
@@ -112,6 +117,8 @@ class Station {
   void rebuild(std::shared_ptr<const Scenario> scenario);  // under mutex_
   void collect_log();                                      // under mutex_
   Frame snapshot() const;                                  // under mutex_: clock, vehicles, events, metrics
+  Frame take_frame();                                      // under mutex_: snapshot, regions, log lines
+  void publish();                                          // under mutex_: take_frame() for frame()
   void run_clock();
 
   StationOptions options_;
@@ -128,6 +135,11 @@ class Station {
   RateLimiter events_limit_;
   std::map<int, int> logged_stage_;  // event id -> the last stage written to the log
   std::vector<std::string> log_;
+  // The frame the clock published last, and the log lines taken with frames that no one took yet.
+  mutable std::mutex published_mutex_;  // after mutex_ where both are held
+  std::optional<Frame> published_;
+  std::vector<std::string> published_log_;
+  std::chrono::steady_clock::time_point published_at_{};
 
   std::atomic<bool> running_{false};
   std::thread clock_;

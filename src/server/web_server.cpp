@@ -265,7 +265,7 @@ struct WebServer::Impl {
 
   void broadcast() {
     Frame frame = station.frame();
-    const auto scenario = station.scenario();
+    const auto scenario = frame.scenario;
     ++tick;
     // Drop clients that cannot keep up, before anything more is queued for them.
     std::vector<Handle> slow;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -444,6 +445,75 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
               regions_sizes.empty() ? 0 : regions_sizes[regions_sizes.size() / 2],
               regions_sizes.empty() ? 0 : regions_sizes.back(),
               station.state_json().dump().size(), 1e3 * frame_seconds / (ticks - 1), 1e3 * coding_seconds / (ticks - 1));
+}
+
+// While the clock runs, frames are the ones it published (station.hpp, frame()): their times never go
+// back, and the event log they carry loses, repeats and reorders nothing, against the final state.
+TEST(PageFeed, PublishedFramesKeepTheClockAndTheWholeLog) {
+  StationOptions options;
+  options.scenario_file = kScenarios / "fleet100.yaml";
+  options.speed = 0.0;  // as fast as possible: the clock holds the lock nearly all the time
+  Station station(options);
+  station.start();
+  std::vector<std::string> log;
+  double last_time = -1.0;
+  int frames = 0;
+  const std::vector<std::pair<double, double>> places{{3, 3}, {16, 4}, {14, 6}, {5, 15}, {10, 10}, {17, 17}};
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  std::size_t posted = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    if (posted < places.size() && frames % 20 == 5) {
+      const auto& [x, y] = places[posted];
+      const auto reply = post(station, "/api/events", {{"position", {x, y}}, {"uavs", 1 + static_cast<int>(posted % 3)}}, "c");
+      ASSERT_EQ(reply.status, 201) << reply.body;
+      ++posted;
+    }
+    const Frame frame = station.frame();
+    ASSERT_TRUE(frame.scenario);
+    EXPECT_GE(frame.time, last_time) << "frame " << frames;
+    last_time = frame.time;
+    log.insert(log.end(), frame.log.begin(), frame.log.end());
+    ++frames;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  station.stop();
+  const Frame final_frame = station.frame();  // taken now: the lines since the last published frame
+  log.insert(log.end(), final_frame.log.begin(), final_frame.log.end());
+  EXPECT_EQ(posted, places.size());
+  EXPECT_GT(final_frame.time, 0.0);
+  // Each event's stages, in order, each at most once; every event that the final state shows served
+  // has its "served" line.
+  std::map<int, std::vector<std::string>> stages;
+  for (const auto& line : log) {
+    int id = -1;
+    char word[16] = {0};
+    const auto at = line.find(": event ");
+    if (at == std::string::npos) continue;
+    if (std::sscanf(line.c_str() + at, ": event %d %15s", &id, word) == 2) stages[id].push_back(word);
+  }
+  const std::vector<std::string> order{"appeared", "assigned", "served,", "done", "rejected:"};
+  for (const auto& [id, words] : stages) {
+    std::size_t previous = 0;
+    for (std::size_t k = 0; k < words.size(); ++k) {
+      const auto it = std::find(order.begin(), order.end(), words[k]);
+      ASSERT_NE(it, order.end()) << "event " << id << ": " << words[k];
+      const auto rank = static_cast<std::size_t>(it - order.begin()) + 1;
+      EXPECT_GT(rank, previous) << "event " << id << ": " << words[k] << " out of order or repeated";
+      previous = rank;
+    }
+  }
+  int served = 0;
+  for (const auto& event : final_frame.events) {
+    ASSERT_TRUE(stages.count(event.id)) << "event " << event.id << " has no log line";
+    EXPECT_EQ(stages[event.id].front(), "appeared") << "event " << event.id;
+    if (event.served) {
+      ++served;
+      EXPECT_NE(std::find(stages[event.id].begin(), stages[event.id].end(), "served,"), stages[event.id].end())
+          << "event " << event.id;
+    }
+  }
+  EXPECT_GT(served, 0);
+  EXPECT_GT(frames, 100);
 }
 
 }  // namespace
