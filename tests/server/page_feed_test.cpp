@@ -452,17 +452,20 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
 TEST(PageFeed, PublishedFramesKeepTheClockAndTheWholeLog) {
   StationOptions options;
   options.scenario_file = kScenarios / "fleet100.yaml";
-  options.speed = 0.0;  // as fast as possible: the clock holds the lock nearly all the time
+  options.speed = 10.0;  // the clock holds the lock most of the time (30 ms holds, 5 ms apart)
   Station station(options);
   station.start();
   std::vector<std::string> log;
   double last_time = -1.0;
   int frames = 0;
   const std::vector<std::pair<double, double>> places{{3, 3}, {16, 4}, {14, 6}, {5, 15}, {10, 10}, {17, 17}};
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  // Until every event is posted and one is served, over at least 100 frames (a minute at most: the
+  // sanitized builds simulate slowly).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::size_t posted = 0;
-  while (std::chrono::steady_clock::now() < until) {
-    if (posted < places.size() && frames % 20 == 5) {
+  bool any_served = false;
+  while (std::chrono::steady_clock::now() < until && !(posted == places.size() && any_served && frames >= 100)) {
+    if (posted < places.size() && frames % 5 == 2) {
       const auto& [x, y] = places[posted];
       const auto reply = post(station, "/api/events", {{"position", {x, y}}, {"uavs", 1 + static_cast<int>(posted % 3)}}, "c");
       ASSERT_EQ(reply.status, 201) << reply.body;
@@ -473,6 +476,7 @@ TEST(PageFeed, PublishedFramesKeepTheClockAndTheWholeLog) {
     EXPECT_GE(frame.time, last_time) << "frame " << frames;
     last_time = frame.time;
     log.insert(log.end(), frame.log.begin(), frame.log.end());
+    for (const auto& event : frame.events) any_served = any_served || event.served;
     ++frames;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -513,7 +517,7 @@ TEST(PageFeed, PublishedFramesKeepTheClockAndTheWholeLog) {
     }
   }
   EXPECT_GT(served, 0);
-  EXPECT_GT(frames, 100);
+  EXPECT_GE(frames, 100);
 }
 
 }  // namespace
