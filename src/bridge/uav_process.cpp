@@ -282,6 +282,13 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
     const auto heard_deadline = SteadyClock::now() + kPeriodTimeout;
     while (missing() > 0) {
       const auto now = SteadyClock::now();
+      // The ground can fall silent between the Ticks of a period: those that had this period's Tick wait
+      // here for the messages of those that did not (they hold already, and send none). They hold too,
+      // from this period on, instead of waiting out kPeriodTimeout with no set-point.
+      ground_beats.take([&](const HeartbeatMsg& msg) {
+        if (msg.vehicle == kGroundSender) ground_heard = SteadyClock::now();
+      });
+      if (now - ground_heard > hold_after) fail_safe(node, side, publish_pose, id, *time, ground_heard, land_after);
       if (now >= heard_deadline)
         throw BridgeError(fmt::format("{}: {} neighbour messages of period {} missing after {} s", id, missing(), period,
                                       kPeriodTimeout.count()));
@@ -289,6 +296,7 @@ std::uint64_t run_uav_process(const Scenario& sc, const std::string& id, const U
       from_neighbours.take(hear);
       ticks.take([&](const TickMsg& msg) {
         if (msg.period != period || msg.revision <= revision) return;
+        ground_heard = SteadyClock::now();
         if (!is_member(msg, vehicle))
           throw BridgeError(fmt::format("{}: the ground took this UAV out of the mission at period {}", id, period));
         revision = msg.revision;
