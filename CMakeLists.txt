@@ -54,6 +54,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # MCAP logs' chunk compression (src/io/mcap): Debian's libzstd-dev and liblz4-dev.
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+# The ground station's regions messages (src/server/bounded_deflate.*): Debian's zlib1g-dev.
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 # The process's one thread pool (core/parallel.hpp): Debian's oneTBB. Not under ThreadSanitizer, where the
 # pool's parts run on threads of their own (core/parallel.cpp says why).

@@ -8,7 +8,7 @@ packages=(
   libyaml-cpp-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev libboost-graph-dev
   libwebsocketpp-dev libasio-dev nodejs chromium
-  libzstd-dev liblz4-dev
+  libzstd-dev liblz4-dev zlib1g-dev
   libtbb-dev
   openmpi-bin libopenmpi-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

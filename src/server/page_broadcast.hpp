@@ -1,6 +1,6 @@
 // The page's own live WebSocket (subprotocol "eventfleet.v1", or none): at each tick a client gets the
-// scenario when it lacks the loaded one, the regions when they changed (whole, or the cells that
-// changed: regions_coding.hpp), then the live state (whole, or what changed since the previous tick:
+// scenario when it lacks the loaded one, the blocks of the regions it lacks, within a message budget
+// (regions_coding.hpp), then the live state (whole, or what changed since the previous tick:
 // live_state_coding.hpp). The page only listens.
 #pragma once
 
@@ -22,15 +22,14 @@ inline constexpr std::string_view kPageSubprotocol = "eventfleet.v1";
 // What one page client has been sent.
 struct PageClient {
   std::uint64_t generation = 0;       // the scenario message this client has
-  std::uint64_t regions_version = 0;  // the regions it has
-  bool has_regions = false;
+  RegionsHeld regions;                // the blocks of the regions it has
   std::uint64_t live_seq = 0;         // the tick of the last live state it was sent (0: none)
 };
 
 class PageTick;
 
-// What the page's protocol keeps from tick to tick: the previous live state and the last changes of
-// the regions, so that a client that has them gets only what changed.
+// What the page's protocol keeps from tick to tick: the previous live state and when each cell of the
+// regions last changed, so that a client gets only what changed since what it has.
 class PageBroadcast {
  public:
   // The next tick, for the clients that are sent it (a client skipped in a tick gets everything next).
@@ -52,13 +51,12 @@ class PageTick {
   friend class PageBroadcast;
   PageTick(const Station& station, const Frame& frame, const PageBroadcast& broadcast)
       : station_(station), frame_(frame), broadcast_(broadcast) {}
-  const std::string& regions_text(const PageClient& client);
 
   const Station& station_;
   const Frame& frame_;
   const PageBroadcast& broadcast_;
-  std::string scenario_text_, regions_full_text_, live_full_text_, live_delta_text_;
-  std::map<std::uint64_t, std::string> regions_delta_texts_;  // by the version a client has
+  std::string scenario_text_, live_full_text_, live_delta_text_;
+  RegionsCoder::BlockCache regions_blocks_;
 };
 
 }  // namespace ef::server

@@ -1,55 +1,16 @@
-// The responsibility regions for the page, coded incrementally (see regions_coding.hpp).
+// The responsibility regions for the page, coded incrementally within a message budget (see
+// regions_coding.hpp).
 #include "server/regions_coding.hpp"
 
-#include <cassert>
-#include <limits>
+#include <algorithm>
+#include <iterator>
 
-#include "server/codec.hpp"
+#include <fmt/format.h>
+
+#include "server/bounded_deflate.hpp"
 #include "server/state_json.hpp"
 
 namespace ef::server {
-
-namespace {
-
-using json = nlohmann::json;
-
-// A cell of an overlay that no change touched (owners are vehicle indices or -1).
-constexpr std::int32_t kUnchanged = std::numeric_limits<std::int32_t>::min();
-
-// The runs (skip, count, owner) of the touched cells of an overlay.
-std::vector<std::int64_t> runs_of(const std::vector<std::int32_t>& overlay) {
-  std::vector<std::int64_t> runs;
-  std::size_t end = 0;  // where the previous run ended
-  std::size_t k = 0;
-  while (k < overlay.size()) {
-    if (overlay[k] == kUnchanged) {
-      ++k;
-      continue;
-    }
-    std::size_t last = k + 1;
-    while (last < overlay.size() && overlay[last] == overlay[k]) ++last;
-    runs.push_back(static_cast<std::int64_t>(k - end));
-    runs.push_back(static_cast<std::int64_t>(last - k));
-    runs.push_back(overlay[k]);
-    end = last;
-    k = last;
-  }
-  return runs;
-}
-
-// Writes the runs of one level into an overlay.
-void apply_runs(const std::vector<std::int64_t>& runs, std::vector<std::int32_t>& overlay) {
-  assert(runs.size() % 3 == 0);
-  std::size_t k = 0;
-  for (std::size_t r = 0; r + 2 < runs.size(); r += 3) {
-    k += static_cast<std::size_t>(runs[r]);
-    const auto count = static_cast<std::size_t>(runs[r + 1]);
-    for (std::size_t n = 0; n < count; ++n) overlay[k + n] = static_cast<std::int32_t>(runs[r + 2]);
-    k += count;
-  }
-}
-
-}  // namespace
 
 void RegionsCoder::update(const sim::RegionsView& regions, const Scenario& scenario, std::uint64_t generation) {
   if (has_regions_ && generation == generation_ && regions.version == version_) return;
@@ -64,58 +25,104 @@ void RegionsCoder::update(const sim::RegionsView& regions, const Scenario& scena
   const bool comparable = has_regions_ && generation == generation_ && owners.size() == owners_.size() &&
                           (owners.empty() || owners.front().size() == owners_.front().size());
   if (!comparable) {
-    changes_.clear();
+    // A new epoch: every cell as of change 1, and every client is sent every block whole.
+    ++epoch_;
+    seq_ = 1;
+    const std::size_t cells = owners.empty() ? 0 : owners.front().size();
+    const std::size_t levels = std::max<std::size_t>(1, owners.size());
+    block_cells_ = std::max<std::size_t>(1, (kRegionsMessageBudget - kRegionsHeadBytes - 64) / (levels * kRegionsRunBytes));
+    changed_.assign(owners.size(), std::vector<std::uint32_t>(cells, seq_));
+    block_changed_.assign(owners.empty() ? 0 : (cells + block_cells_ - 1) / block_cells_, seq_);
   } else {
-    Change change{version_, regions.version, {}};
-    for (std::size_t m = 0; m < owners.size(); ++m) {
-      std::vector<std::int32_t> overlay(owners[m].size(), kUnchanged);
-      for (std::size_t c = 0; c < overlay.size(); ++c)
-        if (owners[m][c] != owners_[m][c]) overlay[c] = owners[m][c];
-      change.runs.push_back(runs_of(overlay));
-    }
-    changes_.push_back(std::move(change));
-    if (changes_.size() > kRegionsChangesKept) changes_.pop_front();
+    const std::uint32_t next = seq_ + 1;
+    bool any = false;
+    for (std::size_t m = 0; m < owners.size(); ++m)
+      for (std::size_t c = 0; c < owners[m].size(); ++c)
+        if (owners[m][c] != owners_[m][c]) {
+          changed_[m][c] = next;
+          block_changed_[c / block_cells_] = next;
+          any = true;
+        }
+    if (any) seq_ = next;
   }
   has_regions_ = true;
   generation_ = generation;
   version_ = regions.version;
-  levels_ = regions.levels;
   nx_ = scenario.grid.cells()[0];
   ny_ = scenario.grid.cells()[1];
   owners_ = std::move(owners);
 }
 
-json RegionsCoder::full() const {
-  json owners = json::array();
-  for (const auto& level : owners_) owners.push_back(run_length_encode(level));
-  return json{{"type", "regions"},
-              {"version", version_},
-              {"levels", levels_},
-              {"cells", {nx_, ny_}},
-              {"owners", std::move(owners)}};
+std::string RegionsCoder::block_text(std::size_t b, std::uint32_t from) const {
+  const std::size_t begin = b * block_cells_;
+  const std::size_t end = owners_.empty() ? begin : std::min(owners_.front().size(), begin + block_cells_);
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, R"({{"s":{},"{}":[)", begin, from == 0 ? 'w' : 'd');
+  for (std::size_t m = 0; m < owners_.size(); ++m) {
+    const auto& owner = owners_[m];
+    const auto& changed = changed_[m];
+    if (m > 0) out.push_back(',');
+    out.push_back('[');
+    bool first = true;
+    std::size_t last_end = begin;  // where the previous run ended
+    for (std::size_t k = begin; k < end;) {
+      if (from != 0 && changed[k] <= from) {
+        ++k;
+        continue;
+      }
+      std::size_t next = k + 1;
+      while (next < end && owner[next] == owner[k] && (from == 0 || changed[next] > from)) ++next;
+      if (!first) out.push_back(',');
+      first = false;
+      if (from == 0)
+        fmt::format_to(it, "{},{}", owner[k], next - k);
+      else
+        fmt::format_to(it, "{},{},{}", k - last_end, next - k, owner[k]);
+      last_end = next;
+      k = next;
+    }
+    out.push_back(']');
+  }
+  out.append(std::string_view("]}"));
+  return fmt::to_string(out);
 }
 
-std::optional<json> RegionsCoder::delta(std::uint64_t from) const {
-  std::size_t first = 0;
-  while (first < changes_.size() && changes_[first].from != from) ++first;
-  if (!has_regions_ || first == changes_.size()) return std::nullopt;
-  json changes = json::array();
-  if (first + 1 == changes_.size()) {
-    for (const auto& runs : changes_.back().runs) changes.push_back(runs);
-  } else {
-    // Several changes at once: later ones overwrite earlier ones cell by cell.
-    for (std::size_t m = 0; m < owners_.size(); ++m) {
-      std::vector<std::int32_t> overlay(owners_[m].size(), kUnchanged);
-      for (std::size_t k = first; k < changes_.size(); ++k) apply_runs(changes_[k].runs[m], overlay);
-      changes.push_back(runs_of(overlay));
-    }
+std::optional<std::string> RegionsCoder::message(RegionsHeld& held, BlockCache& cache) const {
+  if (!has_regions_) return std::nullopt;
+  const bool fresh = held.epoch != epoch_;
+  if (fresh) {
+    held.epoch = epoch_;
+    held.seq.assign(blocks(), 0);
+    held.cursor = 0;
   }
-  return json{{"type", "regions_delta"},
-              {"from", from},
-              {"version", version_},
-              {"levels", levels_},
-              {"cells", {nx_, ny_}},
-              {"changes", std::move(changes)}};
+  const std::size_t n = blocks();
+  BoundedDeflate packed(kRegionsMessageBudget - kRegionsHeadBytes);
+  packed.add("[");
+  std::size_t sent = 0;
+  std::size_t b = n == 0 ? 0 : held.cursor % n;
+  for (std::size_t visited = 0; visited < n; ++visited, b = (b + 1) % n) {
+    if (held.seq[b] >= block_changed_[b]) continue;
+    auto it = cache.find({b, held.seq[b]});
+    if (it == cache.end()) it = cache.emplace(std::make_pair(b, held.seq[b]), block_text(b, held.seq[b])).first;
+    if (!packed.add(sent > 0 ? "," + it->second : it->second)) break;
+    held.seq[b] = seq_;
+    ++sent;
+  }
+  held.cursor = n == 0 ? 0 : b;
+  if (sent == 0 && !fresh) return std::nullopt;
+  std::size_t pending = 0;
+  for (std::size_t k = 0; k < n; ++k) pending += held.seq[k] < block_changed_[k] ? 1 : 0;
+  const std::string head =
+      fmt::format(R"({{"type":"regions","seq":{},"version":{},"levels":{},"cells":[{},{}],"block":{},"count":{},"pending":{}}})",
+                  seq_, version_, owners_.size(), nx_, ny_, block_cells_, sent, pending);
+  const std::string body = packed.finish("]");
+  std::string out;
+  out.reserve(4 + head.size() + body.size());
+  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((head.size() >> (8 * k)) & 0xFF));
+  out += head;
+  out += body;
+  return out;
 }
 
 }  // namespace ef::server

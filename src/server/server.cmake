@@ -41,7 +41,7 @@ add_library(ef_server STATIC ${ef_server_sources} ${ef_web_assets})
 target_include_directories(ef_server PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(ef_server SYSTEM PRIVATE ${EF_WEBSOCKETPP_INCLUDE} ${EF_ASIO_INCLUDE})
 target_compile_definitions(ef_server PRIVATE ASIO_STANDALONE)
-target_link_libraries(ef_server PUBLIC ef_sim ef_scenario ef_core nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+target_link_libraries(ef_server PUBLIC ef_sim ef_scenario ef_core nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB Threads::Threads)
 target_link_libraries(eventfleet PRIVATE ef_server)
 # websocketpp 0.8.2 does not compile as C++20 (template-ids on constructors, removed in C++20), so its
 # one translation unit is C++17; nothing it shares with the rest uses C++20 features.

@@ -30,6 +30,10 @@ async function main() {
     await page.goto(server.url);
     await page.waitForFunction(() => window.eventfleet && window.eventfleet.ready(), null, { timeout: 20000 });
     await page.waitForSelector('#status[data-connected="true"]');
+    // The regions arrive (binary, deflated: unpacked by the browser's DecompressionStream), whole, and
+    // are drawn with their boundaries.
+    await page.waitForFunction(() => { const r = window.eventfleet.regions(); return r && r.complete && r.owned > 0 && r.edges > 0; },
+                               null, { timeout: 10000 });
 
     // Two UAVs for an event near the top-left corner: key 2 selects m = 2.
     await page.keyboard.press("2");

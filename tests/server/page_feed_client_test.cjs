@@ -26,20 +26,21 @@ function loadLive() {
 function follow(port, live, onTick) {
   const client = { live: new live.LiveState(), regions: null, cells: 0, messages: [], ws: null, rejected: 0 };
   client.ws = new WebSocket(`ws://127.0.0.1:${port}/ws`, ["eventfleet.v1"]);
-  client.ws.on("message", (data) => {
-    const msg = JSON.parse(data.toString());
+  let chain = Promise.resolve();
+  client.ws.on("message", (data, isBinary) => { chain = chain.then(async () => {
+    const msg = isBinary ? await live.decodeRegions(new Uint8Array(data)) : JSON.parse(data.toString());
     client.messages.push({ type: msg.type, full: !!msg.full });
     if (msg.type === "scenario") {
       client.cells = msg.cells[0] * msg.cells[1];
       client.live = new live.LiveState();
       client.regions = null;
-    } else if (msg.type === "regions" || msg.type === "regions_delta") {
+    } else if (msg.type === "regions") {
       const held = client.regions ?? new live.LiveRegions();
       if (held.apply(msg, client.cells)) client.regions = held; else ++client.rejected;
     } else if (msg.type === "live") {
       if (client.live.apply(msg)) onTick(client, msg); else ++client.rejected;
     }
-  });
+  }).catch((e) => { console.error(e); ++client.rejected; }); });
   return client;
 }
 
@@ -86,7 +87,7 @@ async function main() {
     const lives = first.messages.filter((m) => m.type === "live");
     assert.ok(lives.length > 50, `only ${lives.length} live messages`);
     assert.ok(lives[0].full && lives.slice(1).every((m) => !m.full), "one whole live state, then differences");
-    assert.ok(first.messages.some((m) => m.type === "regions_delta"), "the regions changed by differences");
+    assert.ok(first.messages.filter((m) => m.type === "regions").length > 1, "the regions changed after the first message");
     assert.ok(compared.length >= 4, `only ${compared.length} late clients compared`);
     for (const { seq, mine } of compared) {
       assert.ok(seen.has(seq), `the first client has no tick ${seq}`);

@@ -1,11 +1,13 @@
 // The page's coded live feed (issue 14) on real missions: a client that applies every message in order
 // holds, at every tick, exactly the state and the regions that the whole documents give (/api/state's
 // live_state_json, and the regions of the frame); a client that joins late or misses ticks is sent
-// whole messages; and at 1000 UAVs every message after the first stays within 50 kB.
+// whole messages (the regions: the blocks it lacks); and at 1000 UAVs every message after the first
+// stays within 50 kB.
 // The client here is written from the protocol's description in live_state_coding.hpp and
 // regions_coding.hpp, not from the server's code.
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +16,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,6 +25,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "server/bounded_deflate.hpp"
 #include "server/page_broadcast.hpp"
 #include "server/state_json.hpp"
 #include "server/station.hpp"
@@ -34,9 +39,44 @@ const std::filesystem::path kScenarios = std::filesystem::path(EVENTFLEET_SOURCE
 
 struct Recorder final : Outbox {
   std::vector<std::string> texts;
-  void text(const std::string& data) override { texts.push_back(data); }
-  void binary(const std::string& data) override { texts.push_back(data); }
+  std::vector<bool> is_binary;
+  void text(const std::string& data) override { texts.push_back(data), is_binary.push_back(false); }
+  void binary(const std::string& data) override { texts.push_back(data), is_binary.push_back(true); }
 };
+
+// A raw deflate stream unpacked with zlib's inflate.
+std::string inflate_raw(std::string packed) {
+  z_stream z{};
+  if (inflateInit2(&z, -15) != Z_OK) throw std::runtime_error("inflateInit2");
+  std::string text;
+  z.next_in = reinterpret_cast<Bytef*>(packed.data());
+  z.avail_in = static_cast<uInt>(packed.size());
+  char chunk[65536];
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    rc = inflate(&z, Z_NO_FLUSH);
+    text.append(chunk, sizeof chunk - z.avail_out);
+  }
+  inflateEnd(&z);
+  if (rc != Z_STREAM_END) throw std::runtime_error("not a whole deflate stream");
+  return text;
+}
+
+// A binary regions message as the page reads it (regions_coding.hpp): the head's length (4 bytes, little
+// endian), the head, then the blocks' JSON array packed with raw deflate, unpacked here with zlib's inflate.
+json decode_regions(const std::string& bytes) {
+  if (bytes.size() < 4) throw std::runtime_error("regions message shorter than its head's length");
+  std::size_t n = 0;
+  for (int k = 0; k < 4; ++k) n |= static_cast<std::size_t>(static_cast<unsigned char>(bytes[static_cast<std::size_t>(k)])) << (8 * k);
+  if (4 + n > bytes.size()) throw std::runtime_error("regions head beyond the message");
+  json msg = json::parse(bytes.substr(4, n));
+  msg["blocks"] = json::parse(inflate_raw(bytes.substr(4 + n)));
+  if (msg["blocks"].size() != msg["count"].get<std::size_t>()) throw std::runtime_error("regions: count differs from the blocks");
+  return msg;
+}
+json decode(const Recorder& out, std::size_t k) { return out.is_binary[k] ? decode_regions(out.texts[k]) : json::parse(out.texts[k]); }
 
 json metres(std::int64_t mm) { return json(static_cast<double>(mm) / 1000.0); }
 
@@ -52,14 +92,15 @@ class PageModel {
       return true;
     }
     if (type == "regions") return apply_regions(msg);
-    if (type == "regions_delta") return apply_regions_delta(msg);
     if (type == "live") return apply_live(msg);
     return false;
   }
 
   bool has_state() const { return has_state_; }
+  // Every block held as it is at the last message's change (its "pending" was 0).
   bool has_regions() const { return has_regions_; }
   std::uint64_t regions_version() const { return regions_version_; }
+  std::uint64_t regions_seq() const { return regions_seq_; }
   const std::vector<std::vector<std::int32_t>>& regions() const { return regions_; }
 
   // The state in /api/state's form, with the events the page draws.
@@ -134,38 +175,46 @@ class PageModel {
 
   bool apply_regions(const json& msg) {
     const auto cells = msg["cells"][0].get<std::size_t>() * msg["cells"][1].get<std::size_t>();
-    regions_.clear();
-    for (const auto& runs : msg["owners"]) {
-      std::vector<std::int32_t> level;
-      for (std::size_t r = 0; r + 1 < runs.size(); r += 2) level.insert(level.end(), runs[r + 1].get<std::size_t>(), runs[r].get<std::int32_t>());
-      if (level.size() != cells) return false;
-      regions_.push_back(std::move(level));
-    }
-    regions_version_ = msg["version"];
-    has_regions_ = true;
-    return true;
-  }
-
-  bool apply_regions_delta(const json& msg) {
-    if (!has_regions_ || msg["from"].get<std::uint64_t>() != regions_version_) return false;
-    if (msg["changes"].size() != regions_.size()) return false;
-    for (std::size_t m = 0; m < regions_.size(); ++m) {
-      const auto& runs = msg["changes"][m];
-      std::size_t k = 0;
-      for (std::size_t r = 0; r + 2 < runs.size(); r += 3) {
-        k += runs[r].get<std::size_t>();
-        const auto count = runs[r + 1].get<std::size_t>();
-        if (k + count > regions_[m].size()) return false;
-        std::fill_n(regions_[m].begin() + static_cast<std::ptrdiff_t>(k), count, runs[r + 2].get<std::int32_t>());
-        k += count;
+    const auto levels = msg["levels"].get<std::size_t>();
+    const auto block = msg["block"].get<std::size_t>();
+    if (regions_.size() != levels || (levels > 0 && regions_.front().size() != cells))
+      regions_.assign(levels, std::vector<std::int32_t>(cells, -1));
+    for (const auto& entry : msg["blocks"]) {
+      const auto start = entry["s"].get<std::size_t>();
+      const std::size_t end = std::min(cells, start + block);
+      const bool whole = entry.contains("w");
+      const json& runs_of_level = whole ? entry["w"] : entry["d"];
+      if (runs_of_level.size() != levels || start >= cells) return false;
+      for (std::size_t m = 0; m < levels; ++m) {
+        const auto& runs = runs_of_level[m];
+        std::size_t k = start;
+        if (whole) {
+          for (std::size_t r = 0; r + 1 < runs.size(); r += 2) {
+            const auto count = runs[r + 1].get<std::size_t>();
+            if (k + count > end) return false;
+            std::fill_n(regions_[m].begin() + static_cast<std::ptrdiff_t>(k), count, runs[r].get<std::int32_t>());
+            k += count;
+          }
+          if (k != end) return false;  // a whole block covers every cell of it
+        } else {
+          for (std::size_t r = 0; r + 2 < runs.size(); r += 3) {
+            k += runs[r].get<std::size_t>();
+            const auto count = runs[r + 1].get<std::size_t>();
+            if (k + count > end) return false;
+            std::fill_n(regions_[m].begin() + static_cast<std::ptrdiff_t>(k), count, runs[r + 2].get<std::int32_t>());
+            k += count;
+          }
+        }
       }
     }
+    regions_seq_ = msg["seq"];
     regions_version_ = msg["version"];
+    has_regions_ = msg["pending"].get<std::size_t>() == 0;
     return true;
   }
 
   bool has_state_ = false, has_regions_ = false;
-  std::uint64_t seq_ = 0, regions_version_ = 0;
+  std::uint64_t seq_ = 0, regions_version_ = 0, regions_seq_ = 0;
   json head_;
   std::vector<std::string> ids_;
   std::vector<std::int64_t> position_, distance_;
@@ -216,8 +265,9 @@ void deliver(PageTick& tick, TestClient& client) {
   Recorder out;
   tick.send(client.server_side, out);
   client.last.clear();
-  for (const auto& text : out.texts) {
-    json msg = json::parse(text);
+  for (std::size_t k = 0; k < out.texts.size(); ++k) {
+    const std::string& text = out.texts[k];
+    json msg = decode(out, k);
     ASSERT_TRUE(client.page.apply(msg)) << "a message the client cannot apply: " << text.substr(0, 200);
     if (msg["type"] == "live") client.last_live_bytes = text.size();
     client.last.push_back(std::move(msg));
@@ -229,6 +279,12 @@ bool got_whole_state(const TestClient& client) {
 }
 bool got(const TestClient& client, const std::string& type) {
   return std::any_of(client.last.begin(), client.last.end(), [&](const json& m) { return m["type"] == type; });
+}
+// A regions message with the changed cells of a block ("d"), not the whole block.
+bool got_region_changes(const TestClient& client) {
+  return std::any_of(client.last.begin(), client.last.end(), [](const json& m) {
+    return m["type"] == "regions" && std::any_of(m["blocks"].begin(), m["blocks"].end(), [](const json& b) { return b.contains("d"); });
+  });
 }
 
 void expect_holds_frame(const TestClient& client, const Frame& frame, const Scenario& scenario, int tick) {
@@ -242,8 +298,10 @@ void expect_holds_frame(const TestClient& client, const Frame& frame, const Scen
       break;
     }
   }
-  ASSERT_TRUE(client.page.has_regions());
-  EXPECT_EQ(client.page.regions_version(), frame.regions().version) << "tick " << tick;
+  ASSERT_TRUE(client.page.has_regions()) << "tick " << tick << ": blocks of the regions still to come";
+  if (got(client, "regions")) {
+    EXPECT_EQ(client.page.regions_version(), frame.regions().version) << "tick " << tick;
+  }
   EXPECT_TRUE(client.page.regions() == expected_regions(frame, scenario)) << "tick " << tick << ": regions differ";
 }
 
@@ -285,7 +343,7 @@ TEST(PageFeed, ClientsHoldTheWholeStateAtEveryTick) {
       path_changes += static_cast<int>(live["paths"].size() / 2 + live["path_left"].size() / 2);
       for (const auto& e : live["events"]) ended += e["done"].get<bool>() ? 1 : 0;
     }
-    region_deltas += got(first, "regions_delta") ? 1 : 0;
+    region_deltas += got_region_changes(first) ? 1 : 0;
 
     if (tick >= 100) {
       deliver(page, late);
@@ -314,52 +372,112 @@ TEST(PageFeed, ClientsHoldTheWholeStateAtEveryTick) {
               path_changes, region_deltas, ended);
 }
 
-// A regions client behind by more than one change gets the changes composed; one further behind than
-// the changes kept (or from another version) gets the whole.
-TEST(PageFeed, RegionsDifferenceFromOlderVersions) {
+// The packer of the regions' messages: whatever text comes (random bytes that do not compress, runs that
+// do, pieces larger than the budget), the finished stream is within its budget and unpacks to exactly
+// the pieces it took, which fill most of it.
+TEST(PageFeed, BoundedDeflateStaysWithinItsBudget) {
+  for (const std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    std::mt19937 rng(seed);
+    const std::size_t budget = 2000 + rng() % 60000;
+    BoundedDeflate packed(budget);
+    std::string taken;
+    int refused = 0;
+    for (int k = 0; k < 400 && refused < 20; ++k) {
+      std::string piece(1 + rng() % (k % 50 == 49 ? 2 * budget : 3000), ' ');
+      const bool noise = rng() % 2 == 0;
+      for (auto& c : piece) c = noise ? static_cast<char>(rng()) : "0123456789,"[rng() % 3];
+      if (packed.add(piece))
+        taken += piece;
+      else
+        ++refused;
+    }
+    taken += "]";
+    const std::string out = packed.finish("]");
+    EXPECT_LE(out.size(), budget) << "seed " << seed;
+    EXPECT_EQ(inflate_raw(out), taken) << "seed " << seed;
+    EXPECT_GT(taken.size(), out.size() / 2) << "seed " << seed;
+    std::printf("[ page feed ] seed %u: budget %zu B, %zu B of text in %zu B, %d pieces refused\n", seed, budget, taken.size(), out.size(), refused);
+  }
+}
+
+// Random histories of regions, clients sent messages at random ticks (some missing many): after each
+// message every block a client holds is the one of the change it holds it at, a client told "pending 0"
+// holds the current regions, no message passes the budget, and a client that is sent every tick of a
+// quiet spell catches up within one round. Owners up to 999 999 with runs of one cell are the largest
+// blocks there are.
+TEST(PageFeed, RegionsBlocksFromAnyHeldState) {
   const Scenario scenario = [] {
     StationOptions options;
     options.scenario_file = kScenarios / "field.yaml";
     return *Station(options).scenario();
   }();
   const std::size_t cells = static_cast<std::size_t>(scenario.grid.cells()[0]) * static_cast<std::size_t>(scenario.grid.cells()[1]);
-  RegionsCoder coder;
-  std::vector<std::vector<std::vector<std::int32_t>>> history;
-  for (std::uint64_t version = 1; version <= kRegionsChangesKept + 4; ++version) {
-    sim::RegionsView view;
-    view.version = version;
-    view.levels = 2;
-    for (int m = 0; m < 2; ++m) {
-      std::vector<std::int32_t> owner(scenario.grid.size());
-      for (std::size_t c = 0; c < owner.size(); ++c)
-        owner[c] = static_cast<std::int32_t>((c / (7 + version + static_cast<std::uint64_t>(m))) % 4) - (c % 11 == 0 ? 5 : 0);
-      for (auto& o : owner) o = std::max(o, -1);
-      view.owner.push_back(std::move(owner));
+  for (const std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+    std::mt19937 rng(seed);
+    const int levels = 1 + static_cast<int>(seed % 3);
+    RegionsCoder coder;
+    std::map<std::uint64_t, std::vector<std::vector<std::int32_t>>> by_seq;  // the regions of each change
+    std::vector<RegionsHeld> held(3);
+    std::vector<PageModel> page(3);
+    std::vector<std::vector<std::uint64_t>> block_seq(3);  // per client and block: the change it holds it at
+    std::vector<std::vector<std::int32_t>> current(static_cast<std::size_t>(levels), std::vector<std::int32_t>(scenario.grid.size(), 0));
+    for (std::uint64_t version = 1; version <= 60; ++version) {
+      // A change: some stretches of cells get new owners (large ones, in runs of one, now and then).
+      for (auto& level : current) {
+        const int stretches = static_cast<int>(rng() % 6);
+        for (int k = 0; k < stretches; ++k) {
+          const std::size_t at = rng() % level.size(), length = 1 + rng() % (version % 7 == 0 ? level.size() : 300);
+          const bool scattered = rng() % 3 == 0;
+          for (std::size_t c = at; c < std::min(level.size(), at + length); ++c)
+            level[c] = scattered ? static_cast<std::int32_t>(999999 - rng() % 1000) : static_cast<std::int32_t>(rng() % 5) - 1;
+        }
+      }
+      sim::RegionsView view;
+      view.version = version;
+      view.levels = levels;
+      view.owner = current;
+      coder.update(view, scenario, 1);
+      Frame frame;
+      frame.shared_regions = std::make_shared<const sim::RegionsView>(view);
+      by_seq[coder.seq()] = expected_regions(frame, scenario);
+      for (std::size_t c = 0; c < held.size(); ++c) {
+        if (c > 0 && rng() % (2 * c + 1) != 0) continue;  // clients 1 and 2 miss most ticks
+        RegionsCoder::BlockCache cache;
+        const auto text = coder.message(held[c], cache);
+        if (!text) {
+          ASSERT_TRUE(page[c].has_regions()) << "seed " << seed << " version " << version << ": nothing sent to a client short of blocks";
+          continue;
+        }
+        ASSERT_LE(text->size(), 50u * 1000u) << "seed " << seed << " version " << version;
+        const json msg = decode_regions(*text);
+        ASSERT_TRUE(page[c].apply(msg)) << "seed " << seed << " version " << version << ": " << msg.dump().substr(0, 200);
+        block_seq[c].resize(coder.blocks(), 0);
+        for (const auto& b : msg["blocks"]) block_seq[c][b["s"].get<std::size_t>() / coder.block_cells()] = coder.seq();
+        for (std::size_t b = 0; b < coder.blocks(); ++b) {
+          if (block_seq[c][b] == 0) continue;
+          const auto& then = by_seq.at(block_seq[c][b]);
+          for (int m = 0; m < levels; ++m)
+            for (std::size_t k = b * coder.block_cells(); k < std::min(cells, (b + 1) * coder.block_cells()); ++k)
+              ASSERT_EQ(page[c].regions()[static_cast<std::size_t>(m)][k], then[static_cast<std::size_t>(m)][k])
+                  << "seed " << seed << " version " << version << " client " << c << " level " << m << " cell " << k;
+        }
+        if (page[c].has_regions()) {
+          EXPECT_TRUE(page[c].regions() == by_seq.at(coder.seq())) << "seed " << seed << " version " << version;
+        }
+      }
     }
-    coder.update(view, scenario, 1);
-    Frame frame;
-    frame.shared_regions = std::make_shared<const sim::RegionsView>(view);
-    history.push_back(expected_regions(frame, scenario));
-  }
-  const std::uint64_t now = kRegionsChangesKept + 4;
-  for (std::uint64_t from = 1; from < now; ++from) {
-    const auto delta = coder.delta(from);
-    ASSERT_EQ(delta.has_value(), now - from <= kRegionsChangesKept) << "from " << from;
-    if (!delta) continue;
-    PageModel page;
-    json whole{{"type", "regions"}, {"version", from}, {"cells", {scenario.grid.cells()[0], scenario.grid.cells()[1]}}, {"owners", json::array()}};
-    for (const auto& level : history[from - 1]) {
-      json runs = json::array();
-      for (const auto o : level) runs.push_back(o), runs.push_back(1);
-      whole["owners"].push_back(runs);
+    // A quiet spell: every client catches up within one round of the blocks.
+    for (std::size_t c = 0; c < held.size(); ++c) {
+      int messages = 0;
+      RegionsCoder::BlockCache cache;
+      while (auto text = coder.message(held[c], cache)) {
+        ASSERT_TRUE(page[c].apply(decode_regions(*text)));
+        ASSERT_LE(++messages, static_cast<int>(coder.blocks())) << "seed " << seed << " client " << c << " never catches up";
+      }
+      EXPECT_TRUE(page[c].has_regions()) << "seed " << seed << " client " << c;
+      EXPECT_TRUE(page[c].regions() == by_seq.at(coder.seq())) << "seed " << seed << " client " << c;
     }
-    ASSERT_TRUE(page.apply(whole));
-    ASSERT_EQ(page.regions().front().size(), cells);
-    ASSERT_TRUE(page.apply(*delta)) << "from " << from;
-    EXPECT_TRUE(page.regions() == history.back()) << "from " << from;
   }
-  EXPECT_FALSE(coder.delta(now + 1).has_value());
-  EXPECT_FALSE(coder.delta(now).has_value());  // nothing changed since: the page is never sent this
 }
 
 // The bench's fleet1000 scenario (bench/mission.cpp): 1000 UAVs on 1000 x 1000 cells of 0.25 m, three
@@ -385,8 +503,10 @@ fleet:
   return path;
 }
 
-// Issue 14: at 1000 UAVs every live state message after the first is at most 50 kB, and the regions go
-// as differences. The mission runs long enough for events to come and be served and for the free UAVs
+// Issue 14: at 1000 UAVs every message after the first live state and the scenario is at most 50 kB,
+// the regions included (1.6 MB whole: they reach a new page over a few dozen ticks, then as changes);
+// from the first tick the page holds them whole, it holds the frame's exactly at every tick it has
+// every block. The mission runs long enough for events to come and be served and for the free UAVs
 // to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 6 s by default).
 TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
   const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 6.0;
@@ -401,6 +521,8 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
   TestClient client;
   std::vector<std::size_t> live_sizes, regions_sizes;
   std::size_t first_regions = 0, first_scenario = 0;
+  int first_complete = 0, incomplete_ticks = 0;  // ticks the page lacked blocks after it first held them all
+  double stale_sum = 0.0, stale_max = 0.0;       // then: the share of cells whose owner it had not yet got
   double frame_seconds = 0.0, coding_seconds = 0.0;  // wall time per tick after the first, for the notes
   const int ticks = static_cast<int>(seconds * 10.0);
   for (int tick = 1; tick <= ticks; ++tick) {
@@ -416,34 +538,55 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
       frame_seconds += std::chrono::duration<double>(t1 - t0).count();
       coding_seconds += std::chrono::duration<double>(t2 - t1).count();
     }
-    for (const auto& text : out.texts) {
-      const json msg = json::parse(text);
+    for (std::size_t k = 0; k < out.texts.size(); ++k) {
+      const std::string& text = out.texts[k];
+      const json msg = decode(out, k);
       ASSERT_TRUE(client.page.apply(msg));
       const std::string type = msg["type"];
       if (type == "live") live_sizes.push_back(text.size());
       if (type == "scenario") first_scenario = text.size();
-      if (type == "regions" && tick == 1) first_regions = text.size();
-      if (type == "regions_delta" || (type == "regions" && tick > 1)) regions_sizes.push_back(text.size());
-      if (type == "live" && tick > 1) {
-        EXPECT_LE(text.size(), 50u * 1000u) << "tick " << tick;
+      if (type == "regions") {
+        regions_sizes.push_back(text.size());
+        if (tick == 1) first_regions = text.size();
       }
-      // The regions change about once a second, not at every tick: a difference is a fraction of the
-      // whole (measured in README.md), never the whole again.
-      if (type == "regions" && tick > 1) ADD_FAILURE() << "tick " << tick << ": the whole regions again";
+      // Every message but the scenario (sent once to a client, with the map and the densities) and the
+      // first whole live state.
+      if (type != "scenario" && !(type == "live" && live_sizes.size() == 1)) {
+        EXPECT_LE(text.size(), 50u * 1000u) << "tick " << tick << ": " << type;
+      }
     }
-    if (tick == ticks) expect_holds_frame(client, frame, *scenario, tick);
+    // The regions reach the page whole within a bounded number of ticks after they last changed.
+    if (client.page.has_regions()) {
+      if (first_complete == 0) first_complete = tick;
+      expect_holds_frame(client, frame, *scenario, tick);
+    } else if (first_complete > 0) {
+      ++incomplete_ticks;
+      // How far the page's picture is from the frame's while blocks are still coming.
+      const auto want = expected_regions(frame, *scenario);
+      const auto& have = client.page.regions();
+      ASSERT_EQ(have.size(), want.size());
+      std::size_t differ = 0, all = 0;
+      for (std::size_t m = 0; m < want.size(); ++m)
+        for (std::size_t c = 0; c < want[m].size(); ++c) differ += have[m][c] != want[m][c] ? 1 : 0, ++all;
+      const double share = static_cast<double>(differ) / static_cast<double>(all);
+      stale_sum += share;
+      stale_max = std::max(stale_max, share);
+    }
   }
+  EXPECT_GT(first_complete, 0) << "the page never held the whole regions";
   ASSERT_FALSE(live_sizes.empty());
   std::vector<std::size_t> later(live_sizes.begin() + 1, live_sizes.end());
   std::sort(later.begin(), later.end());
   std::sort(regions_sizes.begin(), regions_sizes.end());
   std::printf("[ page feed ] 1000 UAVs, %d ticks: scenario %zu B, first regions %zu B, first live %zu B; "
-              "live after the first: median %zu B, max %zu B; %zu regions differences, median %zu B, max %zu B; "
+              "live after the first: median %zu B, max %zu B; %zu regions messages, median %zu B, max %zu B; "
+              "the whole regions held from tick %d, then %d ticks short of blocks (cells behind: mean %.2f %%, max %.2f %%); "
               "/api/state %zu B; per tick %.1f ms taking the frame, %.1f ms coding it\n",
               ticks, first_scenario, first_regions, live_sizes.front(), later.empty() ? 0 : later[later.size() / 2],
               later.empty() ? 0 : later.back(), regions_sizes.size(),
               regions_sizes.empty() ? 0 : regions_sizes[regions_sizes.size() / 2],
-              regions_sizes.empty() ? 0 : regions_sizes.back(),
+              regions_sizes.empty() ? 0 : regions_sizes.back(), first_complete, incomplete_ticks,
+              100.0 * stale_sum / std::max(1, incomplete_ticks), 100.0 * stale_max,
               station.state_json().dump().size(), 1e3 * frame_seconds / (ticks - 1), 1e3 * coding_seconds / (ticks - 1));
 }
 

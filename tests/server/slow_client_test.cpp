@@ -178,6 +178,7 @@ TEST(SlowClient, IsDroppedWhileOthersKeepReceiving) {
           other_bytes += frame->payload.size();
         good_texts.fetch_add(1);
       }
+      if (frame->opcode == 0x2) other_bytes += frame->payload.size();  // the regions (binary)
       if (frame->opcode == 0x8 && frame->payload.size() >= 2)
         good_close_code = (static_cast<unsigned char>(frame->payload[0]) << 8) | static_cast<unsigned char>(frame->payload[1]);
     }
@@ -214,7 +215,7 @@ TEST(SlowClient, IsDroppedWhileOthersKeepReceiving) {
       EXPECT_NE(frame->payload.find("too slow"), std::string::npos) << frame->payload;
       break;
     }
-    ASSERT_EQ(frame->opcode, 0x1) << "the page's feed is text only";
+    ASSERT_TRUE(frame->opcode == 0x1 || frame->opcode == 0x2) << "the page's feed is text and binary regions, not " << frame->opcode;
   }
   EXPECT_EQ(close_code, 1008) << "no close frame from the server after " << received << " bytes";
   // Bounded: what reached the client is at most the backlog, the write in flight (the scenario, the

@@ -98,28 +98,56 @@ export function decodeRuns(runs: number[], size: number): Int32Array {
   return out;
 }
 
+// A regions message as it arrives (binary, src/server/regions_coding.hpp): the head's length (4 bytes,
+// little endian), the head (JSON), then the blocks, a JSON array packed with raw deflate.
+export async function decodeRegions(data: ArrayBuffer | Uint8Array): Promise<any> {
+  const bytes = data instanceof Uint8Array ? data : new Uint8Array(data);
+  if (bytes.length < 4) throw new Error("regions message shorter than its head's length");
+  const n = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength).getUint32(0, true);
+  if (4 + n > bytes.length) throw new Error("regions head beyond the message");
+  const msg = JSON.parse(new TextDecoder().decode(bytes.subarray(4, 4 + n)));
+  const packed = new Blob([bytes.subarray(4 + n)]).stream().pipeThrough(new DecompressionStream("deflate-raw"));
+  msg.blocks = JSON.parse(await new Response(packed).text());
+  return msg;
+}
+
 export class LiveRegions {
-  version = -1;  // none held
+  version = -1;    // the frame regions' version, once every block is held (-1: not yet)
+  seq = 0;         // the coder's change number of the last message
+  changes = 0;     // messages applied (the image is redrawn when this moves)
+  complete = false;  // every block is held as it is at change `seq`
   owners: Int32Array[] = [];
 
-  // A "regions" message (the whole) or a "regions_delta" one; false for a difference from a version it
-  // does not hold.
+  // A "regions" message: blocks of the map slice, whole ("w": owner, count runs) or the cells that
+  // changed since this page was last sent the block ("d": skip, count, owner runs). False for a message
+  // that does not fit the cells it names.
   apply(msg: any, size: number): boolean {
-    if (msg.type === "regions") {
-      this.owners = msg.owners.map((r: number[]) => decodeRuns(r, size));
-    } else {
-      if (msg.from !== this.version) return false;
-      msg.changes.forEach((runs: number[], m: number) => {
+    if (msg.type !== "regions" || msg.cells[0] * msg.cells[1] !== size) return false;
+    if (this.owners.length !== msg.levels || this.owners.some((o) => o.length !== size))
+      this.owners = Array.from({ length: msg.levels }, () => new Int32Array(size).fill(-1));
+    for (const block of msg.blocks) {
+      const start: number = block.s, end = Math.min(size, start + msg.block);
+      const whole = block.w !== undefined;
+      const levels: number[][] = whole ? block.w : block.d;
+      if (levels.length !== this.owners.length) return false;
+      levels.forEach((runs, m) => {
         const cells = this.owners[m];
-        let k = 0;
-        for (let r = 0; r + 2 < runs.length; r += 3) {
-          k += runs[r];
-          cells.fill(runs[r + 2], k, Math.min(size, k + runs[r + 1]));
-          k += runs[r + 1];
+        let k = start;
+        if (whole) {
+          for (let r = 0; r + 1 < runs.length; r += 2) { cells.fill(runs[r], k, Math.min(end, k + runs[r + 1])); k += runs[r + 1]; }
+        } else {
+          for (let r = 0; r + 2 < runs.length; r += 3) {
+            k += runs[r];
+            cells.fill(runs[r + 2], k, Math.min(end, k + runs[r + 1]));
+            k += runs[r + 1];
+          }
         }
       });
     }
-    this.version = msg.version;
+    this.seq = msg.seq;
+    this.complete = msg.pending === 0;
+    this.version = this.complete ? msg.version : -1;
+    ++this.changes;
     return true;
   }
 }

@@ -2,7 +2,7 @@
 // events, obstacles), a click to place an event, the fleet table and the waiting-time chart. It talks
 // to the server that serves it: a WebSocket for the live state, the JSON API for everything it asks.
 
-import { LiveRegions, LiveState, StateMsg, decodeRuns } from "./live";
+import { LiveRegions, LiveState, StateMsg, decodeRegions, decodeRuns } from "./live";
 
 interface ScenarioMsg {
   type: "scenario"; name: string; source: string; dims: number; lo: number[]; hi: number[]; cells: number[];
@@ -72,7 +72,7 @@ function buildDemandImage(s: ScenarioMsg) {
 
 function buildRegionImage() {
   if (!scenario || !regions) return;
-  const key = `${regions.version}/${level}`;
+  const key = `${regions.changes}/${level}`;
   if (key === regionImageKey) return;
   regionImageKey = key;
   const [nx, ny] = scenario.cells;
@@ -271,13 +271,19 @@ function connect() {
   const ws = new WebSocket(withToken(`ws://${location.host}/ws`), ["eventfleet.v1"]);
   ws.onopen = () => { statusLine.dataset.connected = "true"; statusLine.textContent = "live"; };
   ws.onclose = () => { statusLine.dataset.connected = "false"; statusLine.textContent = "disconnected, retrying…"; setTimeout(connect, 1000); };
+  ws.binaryType = "arraybuffer";
+  // The regions come binary and are unpacked asynchronously: every message goes through one chain, so
+  // that each is applied in the order it came.
+  let chain = Promise.resolve();
   ws.onmessage = (message) => {
-    const data = JSON.parse(message.data as string);
-    if (data.type === "scenario") onScenario(data);
-    else if ((data.type === "regions" || data.type === "regions_delta") && scenario) {
-      const held = regions ?? new LiveRegions();
-      if (held.apply(data, scenario.cells[0] * scenario.cells[1])) { regions = held; regionImageKey = ""; }
-    } else if (data.type === "live" && live.apply(data)) onState(live.view());
+    chain = chain.then(async () => {
+      const data = message.data instanceof ArrayBuffer ? await decodeRegions(message.data) : JSON.parse(message.data as string);
+      if (data.type === "scenario") onScenario(data);
+      else if (data.type === "regions" && scenario) {
+        const held = regions ?? new LiveRegions();
+        if (held.apply(data, scenario.cells[0] * scenario.cells[1])) { regions = held; regionImageKey = ""; }
+      } else if (data.type === "live" && live.apply(data)) onState(live.view());
+    }).catch((e) => console.error("eventfleet: a message the page cannot read", e));
   };
 }
 
@@ -330,6 +336,8 @@ function setup() {
     },
     ready: () => scenario !== null && state !== null,
     state: () => state,
+    // The regions held: every block (complete), the owners of level 1 that are set, and the edges drawn.
+    regions: () => regions && { complete: regions.complete, owned: regions.owners[0]?.filter((o) => o >= 0).length ?? 0, edges: regionEdges.length / 4 },
   };
 }
 
