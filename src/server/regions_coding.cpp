@@ -53,6 +53,20 @@ void RegionsCoder::update(const sim::RegionsView& regions, const Scenario& scena
   owners_ = std::move(owners);
 }
 
+namespace {
+
+// The owner of a changed run [k, next) as a "d" run writes it: most changes move a boundary by a cell or
+// two, so the run takes the owner of the unchanged cell before it (kSameAsBefore) or after it
+// (kSameAsAfter), which the page holds as it is now; otherwise the owner itself.
+std::int64_t reference(const std::vector<std::int32_t>& owner, const std::vector<std::uint32_t>& changed,
+                       std::uint32_t from, std::size_t begin, std::size_t end, std::size_t k, std::size_t next) {
+  if (k > begin && changed[k - 1] <= from && owner[k - 1] == owner[k]) return kSameAsBefore;
+  if (next < end && changed[next] <= from && owner[next] == owner[k]) return kSameAsAfter;
+  return owner[k];
+}
+
+}  // namespace
+
 std::string RegionsCoder::block_text(std::size_t b, std::uint32_t from) const {
   const std::size_t begin = b * block_cells_;
   const std::size_t end = owners_.empty() ? begin : std::min(owners_.front().size(), begin + block_cells_);
@@ -78,7 +92,7 @@ std::string RegionsCoder::block_text(std::size_t b, std::uint32_t from) const {
       if (from == 0)
         fmt::format_to(it, "{},{}", owner[k], next - k);
       else
-        fmt::format_to(it, "{},{},{}", k - last_end, next - k, owner[k]);
+        fmt::format_to(it, "{},{},{}", k - last_end, next - k, reference(owner, changed, from, begin, end, k, next));
       last_end = next;
       k = next;
     }

@@ -12,7 +12,9 @@
 //   [{"s":start,"w":[[owner,count,..] per level]} | {"s":start,"d":[[skip,count,owner,..] per level]},..]
 // "w" is the whole block, run-length coded; "d" the cells of the block that changed since the client
 // was sent it, as runs: `skip` cells unchanged (counted on from the end of the previous run), then
-// `count` cells that all belong to `owner` now. After a message the client holds every block it was sent
+// `count` cells that all belong to `owner` now, where an owner of -2 (kSameAsBefore) means the owner of
+// the cell just before the run, and -3 (kSameAsAfter) the one just after it: an unchanged cell of the
+// block, which the client holds as it is now. After a message the client holds every block it was sent
 // as it is at change S. P counts the blocks still to come; with P = 0 the client holds the regions of
 // change S, version V of the frame's regions, whole. A client that falls behind is never sent more than
 // the budget in one message: a burst of changes (or the whole, at 1000 UAVs 1.6 MB) reaches it over
@@ -40,6 +42,10 @@ inline constexpr std::size_t kRegionsHeadBytes = 512;
 // or count covers as many more cells. Blocks hold kRegionsMessageBudget / (levels * this) cells, so that
 // any block's text, packed or not, fits a message.
 inline constexpr std::size_t kRegionsRunBytes = 16;
+
+// The owners a "d" run may name instead of a UAV's index (-1 is no owner).
+inline constexpr std::int64_t kSameAsBefore = -2;
+inline constexpr std::int64_t kSameAsAfter = -3;
 
 // What one client holds of the regions.
 struct RegionsHeld {

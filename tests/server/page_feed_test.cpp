@@ -201,7 +201,16 @@ class PageModel {
             k += runs[r].get<std::size_t>();
             const auto count = runs[r + 1].get<std::size_t>();
             if (k + count > end) return false;
-            std::fill_n(regions_[m].begin() + static_cast<std::ptrdiff_t>(k), count, runs[r + 2].get<std::int32_t>());
+            // -2, -3: as the cell just before, just after the run (one of the block's).
+            std::int32_t owner = runs[r + 2].get<std::int32_t>();
+            if (owner == -2) {
+              if (k == start) return false;
+              owner = regions_[m][k - 1];
+            } else if (owner == -3) {
+              if (k + count >= end) return false;
+              owner = regions_[m][k + count];
+            }
+            std::fill_n(regions_[m].begin() + static_cast<std::ptrdiff_t>(k), count, owner);
             k += count;
           }
         }

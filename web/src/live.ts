@@ -119,7 +119,8 @@ export class LiveRegions {
   owners: Int32Array[] = [];
 
   // A "regions" message: blocks of the map slice, whole ("w": owner, count runs) or the cells that
-  // changed since this page was last sent the block ("d": skip, count, owner runs). False for a message
+  // changed since this page was last sent the block ("d": skip, count, owner runs, where owner -2 or -3
+  // is the owner of the cell just before or just after the run). False for a message
   // that does not fit the cells it names.
   apply(msg: any, size: number): boolean {
     if (msg.type !== "regions" || msg.cells[0] * msg.cells[1] !== size) return false;
@@ -138,7 +139,9 @@ export class LiveRegions {
         } else {
           for (let r = 0; r + 2 < runs.length; r += 3) {
             k += runs[r];
-            cells.fill(runs[r + 2], k, Math.min(end, k + runs[r + 1]));
+            // -2 and -3: the owner of the (unchanged) cell just before or just after the run.
+            const owner = runs[r + 2] === -2 ? cells[k - 1] : runs[r + 2] === -3 ? cells[k + runs[r + 1]] : runs[r + 2];
+            cells.fill(owner, k, Math.min(end, k + runs[r + 1]));
             k += runs[r + 1];
           }
         }
