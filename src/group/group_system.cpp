@@ -611,8 +611,9 @@ ResponsibilityRegions GroupSystem::regions() const {
   if (problem.cost == CostKind::travel_time)
     for (int v : free) problem.speeds.push_back(m.sc.vehicles[static_cast<std::size_t>(v)].speed);
   if (m.options.policy == CoveragePolicy::lloyd) problem = summed_demand(std::move(problem));
-  const int levels = std::min(problem.levels(), static_cast<int>(free.size()));
-  problem = coverage::restrict_levels(problem, levels);
+  // coverage::restrict_levels, in place (a copy of the densities is 24 MB at 1000 x 1000 cells).
+  const int levels = std::clamp(static_cast<int>(free.size()), 1, std::max(1, problem.levels()));
+  if (problem.levels() > levels) problem.density.resize(static_cast<std::size_t>(levels));
   const auto z = coverage::responsibility_regions(problem, targets);
   for (int lv = 0; lv < z.levels() && lv < full_levels; ++lv)
     for (std::size_t c = 0; c < z.owner[static_cast<std::size_t>(lv)].size(); ++c) {

@@ -233,9 +233,16 @@ void Station::collect_log() {
 Frame Station::take_frame() {
   collect_log();
   Frame frame = snapshot();
-  if (!regions_ || regions_generation_ != generation_ || regions_->version != mission_->regions_version()) {
-    regions_ = std::make_shared<const sim::RegionsView>(mission_->regions());
+  // New regions when they changed; but at most as often as leaves the simulation four fifths of its
+  // thread (at 1000 UAVs on 1000 x 1000 cells one computation takes about 0.1 s, and the descent
+  // changes them a few times a second; at 100 UAVs it is a millisecond, and no change waits).
+  const auto now = std::chrono::steady_clock::now();
+  const bool fresh = !regions_ || regions_generation_ != generation_;
+  if (fresh || (regions_->version != mission_->regions_version() && now - regions_taken_at_ >= 4 * regions_cost_)) {
+    regions_ = mission_->shared_regions();
     regions_generation_ = generation_;
+    regions_taken_at_ = std::chrono::steady_clock::now();
+    regions_cost_ = regions_taken_at_ - now;
   }
   frame.shared_regions = regions_;
   frame.log.swap(log_);

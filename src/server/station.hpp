@@ -129,6 +129,9 @@ class Station {
   // The mission's regions as last taken, and the generation and version they are of.
   std::shared_ptr<const sim::RegionsView> regions_;
   std::uint64_t regions_generation_ = 0;
+  // When they were taken last, and what computing them cost then (take_frame rations them by it).
+  std::chrono::steady_clock::time_point regions_taken_at_{};
+  std::chrono::steady_clock::duration regions_cost_{};
   bool paused_ = false;
   double speed_ = 1.0;
   std::string error_;

@@ -95,8 +95,7 @@ struct Mission::Impl {
   SeparationWatch watch;
   std::optional<FlightLog> flight_log;  // when options.record_flights
   BlockTimes times;
-  mutable RegionsView regions_cache;
-  mutable bool regions_cached = false;
+  mutable std::shared_ptr<const RegionsView> regions_cache;
 
   // Scratch.
   PeriodReport period;                // the current control period's
@@ -540,13 +539,13 @@ MissionMetrics Mission::metrics() const {
   return out;
 }
 
-RegionsView Mission::regions() const {
+RegionsView Mission::regions() const { return *shared_regions(); }
+
+std::shared_ptr<const RegionsView> Mission::shared_regions() const {
   const Impl& m = *impl_;
   // Recomputed only when the Group System's regions changed.
-  if (!m.regions_cached || m.regions_cache.version != m.group.regions_version()) {
-    m.regions_cache = m.group.regions();
-    m.regions_cached = true;
-  }
+  if (!m.regions_cache || m.regions_cache->version != m.group.regions_version())
+    m.regions_cache = std::make_shared<const RegionsView>(m.group.regions());
   return m.regions_cache;
 }
 

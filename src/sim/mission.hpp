@@ -139,6 +139,8 @@ class Mission {
   std::vector<EventView> events() const;
   MissionMetrics metrics() const;
   RegionsView regions() const;
+  // The same, shared: no copy of the owners (12 MB at 1000 x 1000 cells and three levels).
+  std::shared_ptr<const RegionsView> shared_regions() const;
   // Their version, without a copy (it changes whenever regions() would differ).
   std::uint64_t regions_version() const;
 
