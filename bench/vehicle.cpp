@@ -148,7 +148,18 @@ void report_fleet(benchmark::State& state, std::size_t n, long before) {
 }
 
 // Work: the dynamics of a fleet of 100 vehicles, one 1 ms RK4 step each per iteration: arg 0 steps
-// them one by one (Quadcopter::step), arg 1 four at a time (step_quadcopters), the same result.
+// them one by one (Quadcopter::step), arg 1 four at a time (step_quadcopters in AVX2 lanes, the
+// baseline of arg 2), arg 2 in the SSE2 register pairs of the x86-64 baseline; the same result.
+// arg 1: the lanes the mission uses (AVX2 where the processor has them), arg 2: the SSE2 ones.
+vehicle::BatchLanes lanes_of(benchmark::State& state) {
+  if (state.range(0) == 2) {
+    state.SetLabel("sse2");
+    return vehicle::BatchLanes::sse2;
+  }
+  if (state.range(0) == 1) state.SetLabel(vehicle::batch_lanes_available(vehicle::BatchLanes::avx2) ? "avx2" : "sse2");
+  return vehicle::BatchLanes::automatic;
+}
+
 void BM_FleetDynamicsRK4(benchmark::State& state) {
   const std::size_t n = 100;
   std::vector<vehicle::Quadcopter> fleet;
@@ -169,11 +180,12 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
     command_ptrs.push_back(&commands[k]);
   }
   const bool batched = state.range(0) != 0;
+  const vehicle::BatchLanes lanes = lanes_of(state);
   int steps = 0;
   const long before = allocations.load();
   for (auto _ : state) {
     if (batched)
-      vehicle::step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3);
+      vehicle::step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3, lanes);
     else
       for (std::size_t k = 0; k < n; ++k) fleet[k].step(commands[k], 1e-3);
     if (++steps == 5000) {
@@ -184,12 +196,13 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
   }
   report_fleet(state, n, before);
 }
-BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1);
+BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2);
 
 // Work: a fleet of 100 flight stacks (controllers and dynamics), one 1 ms step each per iteration,
 // flying a lissajous reference each from its own phase: arg 0 steps them one by one
 // (FlightStack::step), arg 1 runs the controllers one by one and the physics four at a time
-// (begin_step, step_quadcopters, end_step), as the mission does; the same result.
+// (begin_step, step_quadcopters in AVX2 lanes as the mission does, end_step), arg 2 the same with the
+// SSE2 lanes; the same result.
 void BM_FleetFlightStacks(benchmark::State& state) {
   const std::size_t n = 100;
   const std::vector<Setpoint> ref = lissajous(20000);
@@ -206,6 +219,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
   commands.reserve(n);
   stepped.reserve(n);
   const bool batched = state.range(0) != 0;
+  const vehicle::BatchLanes lanes = lanes_of(state);
   std::size_t t = 0;
   const long before = allocations.load();
   for (auto _ : state) {
@@ -219,7 +233,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
           commands.push_back(&fleet[k].rotor_command());
           stepped.push_back(k);
         }
-      vehicle::step_quadcopters(quads.data(), commands.data(), quads.size(), control::FlightStack::step_seconds);
+      vehicle::step_quadcopters(quads.data(), commands.data(), quads.size(), control::FlightStack::step_seconds, lanes);
       for (const std::size_t k : stepped) fleet[k].end_step();
     } else {
       for (std::size_t k = 0; k < n; ++k) fleet[k].step(ref[(t + k * 197) % ref.size()]);
@@ -229,7 +243,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
   }
   report_fleet(state, n, before);
 }
-BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1);
+BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 

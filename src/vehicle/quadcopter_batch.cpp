@@ -125,21 +125,18 @@ bool lanes_model(const Quadcopter& q) {
   return q.params().motor_time_constant > 0.0 && (q.rotor_efficiency().array() == 1.0).all();
 }
 
-}  // namespace
-
-void step_quadcopters(Quadcopter* const* quads, const RotorVector* const* commands, std::size_t n, double dt) {
+// Groups the vehicles the lanes model by four, and steps each group with `run`; the others by the
+// scalar step.
+template <typename Run>
+void step_in_lanes(Quadcopter* const* quads, const RotorVector* const* commands, std::size_t n, double dt, Run run) {
   Quadcopter* group[4];
   const RotorVector* group_commands[4];
   int filled = 0;
   QuadcopterLanes lanes;
-  const bool avx2 = has_avx2();
   auto flush = [&] {
     if (filled == 0) return;
     lanes.gather(group, group_commands, filled);
-    if (avx2)
-      run_avx2(lanes, dt);
-    else
-      run_sse2(lanes, dt);
+    run(lanes, dt);
     lanes.scatter(group, filled);
     filled = 0;
   };
@@ -153,6 +150,28 @@ void step_quadcopters(Quadcopter* const* quads, const RotorVector* const* comman
     if (++filled == 4) flush();
   }
   flush();
+}
+
+}  // namespace
+
+bool batch_lanes_available(BatchLanes lanes) {
+  switch (lanes) {
+    case BatchLanes::automatic:
+    case BatchLanes::sse2:
+      return true;
+    case BatchLanes::avx2:
+      return has_avx2();
+  }
+  return false;
+}
+
+void step_quadcopters(Quadcopter* const* quads, const RotorVector* const* commands, std::size_t n, double dt,
+                      BatchLanes lanes) {
+  if (lanes == BatchLanes::automatic) lanes = has_avx2() ? BatchLanes::avx2 : BatchLanes::sse2;
+  if (lanes == BatchLanes::avx2)
+    step_in_lanes(quads, commands, n, dt, [](QuadcopterLanes& l, double h) { run_avx2(l, h); });
+  else
+    step_in_lanes(quads, commands, n, dt, [](QuadcopterLanes& l, double h) { run_sse2(l, h); });
 }
 
 }  // namespace ef::vehicle

@@ -1,6 +1,6 @@
 // The batched step (vehicle/quadcopter_batch.hpp) against the scalar model it mirrors: every vehicle ends
 // each step exactly where Quadcopter::step puts it, bit for bit, over long random flights, for any
-// number of vehicles (every remainder of the four lanes), mixed airframes, wind, and vehicles the
+// number of vehicles (every remainder of the four lanes), each set of lanes (SSE2, AVX2), mixed airframes, wind, and vehicles the
 // lanes hand back to the scalar step (a rotor fault, no motor lag).
 #include <gtest/gtest.h>
 
@@ -15,9 +15,20 @@
 using namespace ef;
 using namespace ef::vehicle;
 
-TEST(QuadcopterBatch, EveryVehicleEndsWhereTheScalarStepPutsItBitForBit) {
+namespace {
+
+const char* name(BatchLanes lanes) {
+  switch (lanes) {
+    case BatchLanes::automatic: return "automatic";
+    case BatchLanes::sse2: return "sse2";
+    case BatchLanes::avx2: return "avx2";
+  }
+  return "?";
+}
+
+void expect_lanes_match_scalar(BatchLanes lanes) {
   Rng rng(91);
-  for (const std::size_t n : {1u, 2u, 3u, 4u, 5u, 7u, 8u, 13u}) {
+  for (const std::size_t n : {1u, 2u, 3u, 4u, 5u, 7u, 8u, 9u, 13u, 17u}) {
     std::vector<std::unique_ptr<Quadcopter>> scalar, batched;
     for (std::size_t k = 0; k < n; ++k) {
       QuadcopterParams p = crazyflie2();
@@ -44,11 +55,22 @@ TEST(QuadcopterBatch, EveryVehicleEndsWhereTheScalarStepPutsItBitForBit) {
         for (int i = 0; i < 4; ++i) commands[k][i] = hover * (rng.below(50) == 0 ? rng.uniform(-0.5, 3.0) : rng.uniform(0.9, 1.1));
         scalar[k]->step(commands[k], 1e-3);
       }
-      step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3);
+      step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3, lanes);
       for (std::size_t k = 0; k < n; ++k)
         for (int i = 0; i < StateIndex::size; ++i)
           ASSERT_EQ(batched[k]->state_vector()[i], scalar[k]->state_vector()[i])
-              << "n " << n << " vehicle " << k << " step " << step << " state " << i;
+              << name(lanes) << " n " << n << " vehicle " << k << " step " << step << " state " << i;
     }
   }
 }
+
+}  // namespace
+
+// Each set of lanes on its own (the processor picks AVX2 where it has it; each must give the scalar bits).
+TEST(QuadcopterBatch, EveryVehicleEndsWhereTheScalarStepPutsItBitForBit) { expect_lanes_match_scalar(BatchLanes::automatic); }
+TEST(QuadcopterBatch, Sse2LanesBitForBit) { expect_lanes_match_scalar(BatchLanes::sse2); }
+TEST(QuadcopterBatch, Avx2LanesBitForBit) {
+  if (!batch_lanes_available(BatchLanes::avx2)) GTEST_SKIP() << "this processor has no AVX2";
+  expect_lanes_match_scalar(BatchLanes::avx2);
+}
+
