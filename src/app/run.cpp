@@ -111,8 +111,8 @@ void add_run_options(CLI::App* sub, RunArgs& a) {
   sub->add_option("--mcap-compression", args->mcap_compression, "the MCAP file's chunk compression (default zstd)")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
   sub->add_option("--threads", args->threads,
-                  "threads that step the flight stacks (0, the default: one per hardware thread; the result is the "
-                  "same for any)")
+                  "threads that step the flight stacks (0, the default: one per hardware thread for fleets of 400 "
+                  "UAVs or more, else one; the result is the same for any)")
       ->check(CLI::NonNegativeNumber);
 }
 

@@ -51,7 +51,7 @@ RunOutcome run_mission(const Scenario& scenario, const RunRequest& request) {
   options.record_trajectory = !request.out.empty();
   options.record_flights = true;  // for the summary's wait_breakdown
   options.duration = request.duration;
-  if (request.threads < 0) throw InputError("--threads: must be a whole number >= 0 (0: every hardware thread)");
+  if (request.threads < 0) throw InputError("--threads: must be a whole number >= 0 (0: automatic)");
   options.threads = request.threads;
   sim::Mission mission(scenario, options, request.fleet ? request.fleet(scenario) : nullptr);
   const int dims = scenario.domain.dims;

@@ -63,10 +63,16 @@ avoidance::AvoidanceConfig mission_avoidance(const Scenario& sc) {
   return with_fault_margin(avoidance::avoidance_config(sc.vehicle), sc);
 }
 
+int fleet_threads(int requested, std::size_t vehicles) {
+  if (requested > 0) return requested;
+  return vehicles >= kPooledFleet ? hardware_threads() : 1;
+}
+
 LocalFleet::LocalFleet(const Scenario& sc, std::shared_ptr<const FreeSpace> space,
                        const avoidance::AvoidanceConfig& avoidance, int threads)
-    : planner_(sc.grid, flight_frame(sc.domain), space), filter_(avoidance, space, threads),
-      threads_(resolve_threads(threads)) {
+    : planner_(sc.grid, flight_frame(sc.domain), space),
+      filter_(avoidance, space, fleet_threads(threads, sc.vehicles.size())),
+      threads_(fleet_threads(threads, sc.vehicles.size())) {
   const auto config = fleet_individual_config(sc, space);
   uavs_.reserve(sc.vehicles.size());
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i)

@@ -22,10 +22,18 @@
 
 namespace ef::sim {
 
+// The fleet's threads for a `threads` option of 0: every hardware thread for fleets of kPooledFleet
+// UAVs or more, one below. Measured on this project's two-core machine (docs/mission.md, "Threads"): the
+// pool's second thread makes 100 UAVs slower (bench_mission Mission100/3600: 54.1 s on one thread,
+// 63.6 s on two), breaks even at 300 (4.59 and 4.50 s for 60 simulated seconds) and pays at 1000
+// (Mission1000/20: 7.35 and 5.05 s). Any number gives the same result.
+inline constexpr std::size_t kPooledFleet = 400;
+int fleet_threads(int requested, std::size_t vehicles);
+
 class LocalFleet final : public FleetLink {
  public:
   // `avoidance`: the filter's configuration (the scenario's, with its fault margin).
-  // `threads`: how many threads step the flight stacks (0: every hardware thread); any number flies the
+  // `threads`: how many threads step the flight stacks (0: fleet_threads decides); any number flies the
   // same mission, bit for bit.
   LocalFleet(const Scenario& scenario, std::shared_ptr<const FreeSpace> space,
              const avoidance::AvoidanceConfig& avoidance, int threads = 1);

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "scenario/load_scenario.hpp"
+#include "core/parallel.hpp"
+#include "sim/local_fleet.hpp"
 #include "sim/mission.hpp"
 #include "sim/run_document.hpp"
 
@@ -55,4 +57,15 @@ TEST(MissionThreads, OneTwoAndThreeThreadsFlyTheSameMissionBitForBit) {
     EXPECT_EQ(many.document, one.document) << threads << " threads";
     EXPECT_TRUE(many.bits == one.bits) << threads << " threads: the trajectory samples differ";
   }
+}
+
+// The default (threads 0): one thread below kPooledFleet UAVs, where the pool's hand-overs cost more than
+// they save, every hardware thread from it; a number given is kept.
+TEST(MissionThreads, TheDefaultPoolsOnlyLargeFleets) {
+  EXPECT_EQ(sim::fleet_threads(0, 1), 1);
+  EXPECT_EQ(sim::fleet_threads(0, sim::kPooledFleet - 1), 1);
+  EXPECT_EQ(sim::fleet_threads(0, sim::kPooledFleet), hardware_threads());
+  EXPECT_EQ(sim::fleet_threads(0, 5000), hardware_threads());
+  EXPECT_EQ(sim::fleet_threads(3, 10), 3);
+  EXPECT_EQ(sim::fleet_threads(1, 5000), 1);
 }
