@@ -61,9 +61,14 @@ void FoxgloveBroadcast::request(FoxgloveClient& client, const std::string& text)
 
 FoxgloveTick FoxgloveBroadcast::begin_tick(const Frame& frame, const Scenario& scenario, std::uint64_t tick,
                                            double rate_hz) {
-  const bool regions_changed = !has_regions_ || frame.regions().version != regions_version_;
-  regions_version_ = frame.regions().version;
-  has_regions_ = true;
+  const double rate = std::max(rate_hz, 1e-3);
+  const bool due = static_cast<double>(tick - regions_tick_) >= static_cast<double>(regions_bytes_) / kFoxgloveRegionsBytesPerSecond * rate;
+  const bool regions_changed = !has_regions_ || (frame.regions().version != regions_version_ && due);
+  if (regions_changed) {
+    regions_version_ = frame.regions().version;
+    regions_tick_ = tick;
+    has_regions_ = true;
+  }
   const bool scene_tick = tick % std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::lround(rate_hz / 2))) == 0;
   return FoxgloveTick(*this, frame, scenario, regions_changed, scene_tick);
 }
@@ -86,7 +91,10 @@ void FoxgloveTick::send(FoxgloveClient& client, Outbox& out) {
         if (!(scene_tick_ || fresh || regions_changed_)) break;
         const bool with_regions = fresh || regions_changed_;
         std::string& text = with_regions ? scene_regions_text_ : scene_text_;
-        if (text.empty()) text = foxglove_scene(frame_, scenario_, with_regions);
+        if (text.empty()) {
+          text = foxglove_scene(frame_, scenario_, with_regions);
+          if (with_regions) broadcast_.regions_bytes_ = text.size();
+        }
         out.binary(foxglove_message_frame(sub, stamp, text));
         break;
       }

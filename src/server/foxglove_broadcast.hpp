@@ -48,12 +48,19 @@ class FoxgloveBroadcast {
   std::uint32_t next_channel_id_ = 1;
   std::uint64_t regions_version_ = 0;
   bool has_regions_ = false;
+  std::uint64_t regions_tick_ = 0;        // the tick the regions last went out in
+  mutable std::size_t regions_bytes_ = 0;  // the size of the last scene with the regions
   friend class FoxgloveTick;
 };
 
+// The regions' share of a Foxglove client's feed: a changed Z goes out when the last scene with the
+// regions, spread over the time since, is within this many bytes a second (at 1000 UAVs on 1000 x 1000
+// cells that scene is about 7.4 MB, one cube per run of cells: every 3.7 s; on small maps every change).
+inline constexpr double kFoxgloveRegionsBytesPerSecond = 2e6;
+
 // One tick of the Foxglove protocol: every subscription gets its channel's message. The scene goes out
-// at half the rate (and with the regions only when they changed or the subscription is new); each
-// scene text is made once, for the first client that needs it.
+// at half the rate (and with the regions when the subscription is new, or when they changed and the
+// budget above allows); each scene text is made once, for the first client that needs it.
 class FoxgloveTick {
  public:
   void send(FoxgloveClient& client, Outbox& out);

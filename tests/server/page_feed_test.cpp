@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/bounded_deflate.hpp"
+#include "server/foxglove_broadcast.hpp"
 #include "server/page_broadcast.hpp"
 #include "server/state_json.hpp"
 #include "server/station.hpp"
@@ -597,6 +598,86 @@ TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
               regions_sizes.empty() ? 0 : regions_sizes.back(), first_complete, incomplete_ticks,
               100.0 * stale_sum / std::max(1, incomplete_ticks), 100.0 * stale_max,
               station.state_json().dump().size(), 1e3 * frame_seconds / (ticks - 1), 1e3 * coding_seconds / (ticks - 1));
+}
+
+// The Foxglove feed's regions (foxglove_broadcast.hpp): on a small map every change goes out at once; at
+// 1000 UAVs (a scene with the regions of about 7 MB) they go out within their share of the feed, and the
+// latest version still goes out once the budget allows.
+std::vector<std::pair<int, std::size_t>> foxglove_region_scenes(Station& station, int ticks, int* changes) {
+  const auto scenario = station.scenario();
+  FoxgloveBroadcast broadcast;
+  broadcast.refresh_channels(station);
+  Recorder greeting;
+  broadcast.greet(greeting);
+  std::uint32_t scene = 0;
+  for (const auto& text : greeting.texts) {
+    const json msg = json::parse(text, nullptr, false);
+    if (msg.is_object() && msg.value("op", "") == "advertise")
+      for (const auto& c : msg["channels"])
+        if (c["topic"] == "/scene") scene = c["id"].get<std::uint32_t>();
+  }
+  EXPECT_NE(scene, 0u) << "no /scene channel advertised";
+  FoxgloveClient client;
+  broadcast.request(client, json{{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", scene}}}}}.dump());
+  std::vector<std::pair<int, std::size_t>> out;  // (tick, bytes) of each scene with the regions
+  std::uint64_t version = 0;
+  *changes = 0;
+  for (int tick = 1; tick <= ticks; ++tick) {
+    if (tick % 30 == 5) {  // events, so that UAVs leave and rejoin the free set and the regions change
+      const double x = 3.0 + (tick * 7) % 14, y = 3.0 + (tick * 11) % 14;
+      EXPECT_EQ(post(station, "/api/events", {{"position", {x, y}}, {"uavs", 1 + (tick / 30) % 2}}, fmt::format("f{}", tick)).status, 201);
+    }
+    station.advance(0.1);
+    const Frame frame = station.frame();
+    if (tick > 1 && frame.regions().version != version) ++*changes;
+    version = frame.regions().version;
+    FoxgloveTick fox = broadcast.begin_tick(frame, *scenario, static_cast<std::uint64_t>(tick), 10.0);
+    Recorder sent;
+    fox.send(client, sent);
+    for (const auto& bytes : sent.texts)
+      if (bytes.find("\"id\":\"regions\"") != std::string::npos) out.emplace_back(tick, bytes.size());
+  }
+  return out;
+}
+
+TEST(FoxgloveFeed, RegionsWithinTheirShareOfTheFeed) {
+  {
+    StationOptions options;
+    options.scenario_file = kScenarios / "fleet100.yaml";
+    options.paused = true;
+    Station station(options);
+    int changes = 0;
+    const auto scenes = foxglove_region_scenes(station, 150, &changes);
+    ASSERT_GT(changes, 3);
+    // The scene with the regions is about 0.2 MB here (a tenth of a second of the share): a change
+    // waits a tick at most, behind one in the tick before.
+    EXPECT_GE(2 * static_cast<int>(scenes.size()), 1 + changes) << "100 UAVs: changes held back";
+    for (std::size_t k = 1; k < scenes.size(); ++k)
+      EXPECT_LE(static_cast<double>(scenes[k - 1].second), kFoxgloveRegionsBytesPerSecond * 0.1 * (scenes[k].first - scenes[k - 1].first) + 1.0);
+    std::printf("[ foxglove feed ] 100 UAVs, 150 ticks: %d changes of the regions, %zu scenes with them, %zu B the first\n",
+                changes, scenes.size(), scenes.front().second);
+  }
+  const auto file = write_fleet1000();
+  StationOptions options;
+  options.scenario_file = file;
+  options.paused = true;
+  Station station(options);
+  std::filesystem::remove(file);
+  int changes = 0;
+  const auto scenes = foxglove_region_scenes(station, 100, &changes);
+  ASSERT_FALSE(scenes.empty());
+  EXPECT_EQ(scenes.front().first, 1) << "the first scene carries the regions";
+  // Each scene with the regions after the first waits until the one before, spread over the ticks
+  // between, is within the share.
+  for (std::size_t k = 1; k < scenes.size(); ++k) {
+    const double seconds = 0.1 * (scenes[k].first - scenes[k - 1].first);
+    EXPECT_LE(static_cast<double>(scenes[k - 1].second), kFoxgloveRegionsBytesPerSecond * seconds + 1.0)
+        << "scene " << k << " at tick " << scenes[k].first;
+  }
+  EXPECT_LT(static_cast<int>(scenes.size()), 1 + changes) << "1000 UAVs: no change was held back";
+  EXPECT_GE(scenes.size(), 2u) << "the regions never went out again";
+  std::printf("[ foxglove feed ] 1000 UAVs, 100 ticks: %d changes of the regions, %zu scenes with them, %zu B the first\n",
+              changes, scenes.size(), scenes.front().second);
 }
 
 // While the clock runs, frames are the ones it published (station.hpp, frame()): their times never go
