@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -513,6 +514,17 @@ fleet:
   return path;
 }
 
+// A paused station on the fleet1000 scenario (its file removed once read).
+std::unique_ptr<Station> paused_fleet1000() {
+  const auto file = write_fleet1000();
+  StationOptions options;
+  options.scenario_file = file;
+  options.paused = true;
+  auto station = std::make_unique<Station>(options);
+  std::filesystem::remove(file);
+  return station;
+}
+
 // Issue 14: at 1000 UAVs every message after the first live state and the scenario is at most 50 kB,
 // the regions included (1.6 MB whole: they reach a new page over a few dozen ticks, then as changes);
 // from the first tick the page holds them whole, it holds the frame's exactly at every tick it has
@@ -520,12 +532,8 @@ fleet:
 // to re-cover (EVENTFLEET_PAGE_FEED_SECONDS sets the simulated span, 6 s by default).
 TEST(PageFeed, ThousandUavMessagesAfterTheFirstWithin50kB) {
   const double seconds = std::getenv("EVENTFLEET_PAGE_FEED_SECONDS") ? std::atof(std::getenv("EVENTFLEET_PAGE_FEED_SECONDS")) : 6.0;
-  const auto file = write_fleet1000();
-  StationOptions options;
-  options.scenario_file = file;
-  options.paused = true;
-  Station station(options);
-  std::filesystem::remove(file);
+  const auto held = paused_fleet1000();
+  Station& station = *held;
   const auto scenario = station.scenario();
   PageBroadcast broadcast;
   TestClient client;
@@ -657,12 +665,8 @@ TEST(FoxgloveFeed, RegionsWithinTheirShareOfTheFeed) {
     std::printf("[ foxglove feed ] 100 UAVs, 150 ticks: %d changes of the regions, %zu scenes with them, %zu B the first\n",
                 changes, scenes.size(), scenes.front().second);
   }
-  const auto file = write_fleet1000();
-  StationOptions options;
-  options.scenario_file = file;
-  options.paused = true;
-  Station station(options);
-  std::filesystem::remove(file);
+  const auto held = paused_fleet1000();
+  Station& station = *held;
   int changes = 0;
   const auto scenes = foxglove_region_scenes(station, 100, &changes);
   ASSERT_FALSE(scenes.empty());
