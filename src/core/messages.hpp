@@ -42,8 +42,10 @@ struct Goal {
   Vec3 position = Vec3::Zero();
   enum class Kind : std::uint8_t { coverage, event, land } kind = Kind::coverage;
   int event = -1;  // the event served, for Kind::event
-  // Kind::event: where the UAV holds, within vehicle.arrival_radius of `position` (its slot, which its
-  // arrival is judged by; dispatch/hover_point.hpp). None: it holds at `position`.
+  // Kind::event: where the UAV flies and holds instead of `position` (its slot, which its arrival is still
+  // judged by): within vehicle.arrival_radius of it (dispatch/hover_point.hpp), or, while it waits for its
+  // turn to go in or flies in round parked UAVs, a hold-back point or a waypoint (dispatch/entry_order.hpp).
+  // None: it holds at `position`.
   std::optional<Vec3> hover;
 };
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "core/frame.hpp"
@@ -16,6 +17,7 @@
 #include "group/coverage/coverage_problem.hpp"
 #include "group/coverage/optimiser.hpp"
 #include "group/dispatch/assignment.hpp"
+#include "group/dispatch/entry_order.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/hover_point.hpp"
 #include "group/dispatch/progress_monitor.hpp"
@@ -86,6 +88,21 @@ struct GroupSystem::Impl {
   std::vector<std::uint8_t> stalled;  // per vehicle: stalled since its goal was sent
   std::vector<int> arrived_now;       // vehicles whose arrival this tick reported
   StallCounts stalls;
+  // Entry in order (entry_order.hpp; docs/liveness.md): per vehicle, whether it holds back for its turn,
+  // and once its turn has come, the waypoints still to fly round the parked slots (domain coordinates).
+  struct Entering {
+    bool waiting = false;
+    std::vector<Vec3> route;
+    std::size_t leg = 0;
+  };
+  std::vector<Entering> entering;
+  struct EntrySequence {
+    std::vector<int> order;   // slot indices
+    std::size_t next = 0;     // order[next] is the slot whose UAV flies in now
+    std::vector<int> holder;  // per slot
+    std::optional<dispatch::EntryMap> map;
+  };
+  std::map<int, EntrySequence> sequences;  // by event id
 
   coverage::CoverageProblem full_problem;    // every level, the scenario's cost
   coverage::CoverageProblem coarse_problem;  // the same on the re-coverage grid (see coarsen)
@@ -112,6 +129,7 @@ struct GroupSystem::Impl {
         progress(sc.vehicles.size()) {
     rec.resize(sc.vehicles.size());
     stalled.assign(sc.vehicles.size(), 0);
+    entering.resize(sc.vehicles.size());
     cov.resize(sc.vehicles.size());
     positions.assign(sc.vehicles.size(), Vec3::Zero());
     full_problem = coverage::make_coverage_problem(sc);
@@ -254,12 +272,22 @@ struct GroupSystem::Impl {
     for (std::size_t i = 0; i < rec.size(); ++i)
       if (rec[i].status == VehicleStatus::assigned || rec[i].status == VehicleStatus::serving)
         fixed.push_back(to_domain(sc, cov[i].sent->position));
-    // A stalled UAV's way to its slot is kept clear of coverage targets: the free UAVs step aside.
-    for (std::size_t i = 0; i < rec.size(); ++i) {
-      if (!stalled[i] || rec[i].status != VehicleStatus::assigned) continue;
-      const Vec3 from = domain_position(static_cast<int>(i)), to = to_domain(sc, cov[i].sent->position);
+    // A stalled UAV's way to its slot is kept clear of coverage targets: the free UAVs step aside. So are
+    // the places where UAVs hold back for their turn, and the routes of those flying in.
+    auto corridor = [&](const Vec3& from, const Vec3& to) {
       const int samples = 1 + static_cast<int>(std::ceil((to - from).norm() / (0.5 * options.target_spacing)));
       for (int k = 0; k <= samples; ++k) fixed.push_back(from + (to - from) * (static_cast<double>(k) / samples));
+    };
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      if (rec[i].status != VehicleStatus::assigned) continue;
+      const Entering& en = entering[i];
+      if (en.waiting && cov[i].sent->hover) fixed.push_back(to_domain(sc, *cov[i].sent->hover));
+      Vec3 from = domain_position(static_cast<int>(i));
+      for (std::size_t k = en.leg; k < en.route.size(); ++k) {
+        corridor(from, en.route[k]);
+        from = en.route[k];
+      }
+      if (stalled[i] && en.route.empty() && !en.waiting) corridor(from, to_domain(sc, cov[i].sent->position));
     }
     const auto targets = dispatch::resolve_separation(raw, fixed, options.target_spacing, sc.grid, 200, &space);
     std::vector<int> target_of(free.size());
@@ -340,6 +368,7 @@ struct GroupSystem::Impl {
   // UAV v, on an event, is sent its slot again where the rule now puts its held point elsewhere (the same
   // slot: its progress watch goes on).
   void hold_again(std::size_t v, const std::vector<Vec3>& claims) {
+    if (entering[v].waiting || !entering[v].route.empty()) return;  // entry in order sends its own goals
     const auto& sent = cov[v].sent;
     const Goal g = event_goal(static_cast<int>(v), events[static_cast<std::size_t>(sent->event)].event,
                               to_domain(sc, sent->position), claims);
@@ -392,6 +421,7 @@ struct GroupSystem::Impl {
 
   void release(std::size_t v) {
     stalled[v] = 0;
+    entering[v] = {};
     rec[v].status = VehicleStatus::free;
     rec[v].event = -1;
     cov[v].has_raw_target = false;  // it starts its coverage descent where it is
@@ -399,11 +429,124 @@ struct GroupSystem::Impl {
     free_changed = true;
   }
 
+  // ---- Entry in order (entry_order.hpp; docs/liveness.md) --------------------------------------------
+
+  // The event's UAVs go in one at a time, in an order in which every slot can be reached past those
+  // already parked; the others hold back outside until their turn. Nothing changes where no such order
+  // exists (or the event is partly held, has more than kMaxEntrySlots slots, or the domain is 3-D).
+  void start_entry(EventRecord& e, const dispatch::FleetStatus& fleet) {
+    drop_entry(e);
+    const auto slots = handling.slots(e.event.id);
+    const auto holder = handling.holders(e.event.id);
+    const auto m = slots.size();
+    if (space.dims() == 3 || m < 2 || m > static_cast<std::size_t>(dispatch::kMaxEntrySlots) ||
+        holder.size() != m || std::find(holder.begin(), holder.end(), -1) != holder.end())
+      return;
+    const double spacing = std::max(sc.vehicle.separation, handling.config().slot_spacing);
+    dispatch::EntryConfig config;
+    config.safety = spacing;
+    config.reach = sc.vehicle.arrival_radius;
+    config.spacing = spacing;
+    std::uint32_t parked = 0;
+    for (std::size_t k = 0; k < m; ++k)
+      if (std::find(e.arrived.begin(), e.arrived.end(), holder[k]) != e.arrived.end()) parked |= 1u << k;
+    EntrySequence seq;
+    seq.map.emplace(space, e.event.position, slots, 3.5 * spacing, config);
+    const auto plan = dispatch::plan_entry(*seq.map, parked);
+    if (!plan || plan->kept >= m) return;
+    seq.order = plan->order;
+    seq.next = plan->kept;
+    seq.holder = holder;
+    // The UAVs after the first to go in hold back, two slot spacings and more beyond the farthest slot,
+    // clear of every claim.
+    double extent = 0.0;
+    for (const Vec3& sl : slots) extent = std::max(extent, (sl - e.event.position).head<2>().norm());
+    std::vector<Vec3> from;
+    std::vector<int> waiting;
+    for (std::size_t i = seq.next + 1; i < m; ++i) {
+      const int v = holder[static_cast<std::size_t>(seq.order[i])];
+      waiting.push_back(v);
+      from.push_back(domain_position(v));
+    }
+    std::vector<Vec3> keep_clear = handling.claimed_slots(fleet);
+    for (std::size_t u = 0; u < rec.size(); ++u)
+      if (rec[u].event != e.event.id && rec[u].status != VehicleStatus::failed) keep_clear.push_back(domain_position(static_cast<int>(u)));
+    const auto holds = dispatch::hold_back_points(space, e.event.position, extent + 2.0 * spacing, from, keep_clear, spacing);
+    for (std::size_t i = 0; i < waiting.size(); ++i) {
+      const auto v = static_cast<std::size_t>(waiting[i]);
+      const std::size_t k = static_cast<std::size_t>(seq.order[seq.next + 1 + i]);
+      std::erase(e.arrived, waiting[i]);
+      rec[v].status = VehicleStatus::assigned;
+      entering[v] = {};
+      entering[v].waiting = true;
+      stalled[v] = 0;
+      send_goal(Goal{waiting[i], to_flight(sc, slots[k]), Goal::Kind::event, e.event.id, to_flight(sc, holds[i])});
+    }
+    sequences[e.event.id] = std::move(seq);
+    ++stalls.sequenced;
+    fly_in_next(e.event.id);
+  }
+
+  // The UAV whose turn has come flies in, round the slots already parked.
+  void fly_in_next(int event) {
+    auto it = sequences.find(event);
+    if (it == sequences.end()) return;
+    EntrySequence& seq = it->second;
+    if (seq.next >= seq.order.size()) return;
+    std::uint32_t parked = 0;
+    for (std::size_t i = 0; i < seq.next; ++i) parked |= 1u << seq.order[i];
+    const int j = seq.order[seq.next];
+    const auto v = static_cast<std::size_t>(seq.holder[static_cast<std::size_t>(j)]);
+    EventRecord& e = events[static_cast<std::size_t>(event)];
+    std::erase(e.arrived, static_cast<int>(v));
+    rec[v].status = VehicleStatus::assigned;
+    entering[v] = {};
+    entering[v].route = seq.map->route(domain_position(static_cast<int>(v)), j, parked);
+    send_route_goal(v);
+  }
+
+  void send_route_goal(std::size_t v) {
+    const Entering& en = entering[v];
+    Goal g{static_cast<int>(v), to_flight(sc, en.route.back()), Goal::Kind::event, rec[v].event, std::nullopt};
+    if (en.leg + 1 < en.route.size()) g.hover = to_flight(sc, en.route[en.leg]);  // the next waypoint first
+    send_goal(g);
+  }
+
+  // A UAV flying in moves on to its next waypoint once within a slot spacing's fifth of the one it flies to.
+  void step_routes() {
+    for (std::size_t v = 0; v < entering.size(); ++v) {
+      Entering& en = entering[v];
+      if (en.leg + 1 >= en.route.size()) continue;
+      const double near = 0.2 * std::max(sc.vehicle.separation, handling.config().slot_spacing);
+      if ((domain_position(static_cast<int>(v)) - en.route[en.leg]).head<2>().norm() > near) continue;
+      ++en.leg;
+      send_route_goal(v);
+    }
+  }
+
+  // Entry in order ends for the event: its UAVs still holding back fly to their slots.
+  void drop_entry(EventRecord& e) {
+    auto it = sequences.find(e.event.id);
+    if (it == sequences.end()) return;
+    sequences.erase(it);
+    for (const int h : e.holders) {
+      const auto v = static_cast<std::size_t>(h);
+      const bool was = entering[v].waiting || !entering[v].route.empty();
+      entering[v] = {};
+      if (was && cov[v].sent && !e.done && !e.served) {
+        Goal g = *cov[v].sent;
+        g.hover.reset();
+        send_goal(g);
+      }
+    }
+  }
+
   bool set_failed(std::size_t v, bool failed) {
     auto& r = rec[v];
     if (failed) {
       if (r.status == VehicleStatus::failed) return false;
       if (r.event >= 0) {
+        drop_entry(events[static_cast<std::size_t>(r.event)]);
         EventRecord& e = events[static_cast<std::size_t>(r.event)];
         std::erase(e.holders, static_cast<int>(v));
         std::erase(e.arrived, static_cast<int>(v));
@@ -425,7 +568,9 @@ struct GroupSystem::Impl {
     if (a.vehicle < 0 || a.vehicle >= static_cast<int>(rec.size())) return;
     auto& r = rec[static_cast<std::size_t>(a.vehicle)];
     if (r.status != VehicleStatus::assigned || r.event != a.event) return;
+    if (entering[static_cast<std::size_t>(a.vehicle)].waiting) return;  // passing its slot on its way out
     r.status = VehicleStatus::serving;
+    entering[static_cast<std::size_t>(a.vehicle)] = {};
     if (stalled[static_cast<std::size_t>(a.vehicle)]) {
       stalled[static_cast<std::size_t>(a.vehicle)] = 0;
       ++stalls.resolved;
@@ -437,6 +582,16 @@ struct GroupSystem::Impl {
       e.served = true;
       e.served_at = a.time;
       e.waiting_time = a.time - e.event.time;
+    }
+    if (auto it = sequences.find(e.event.id); it != sequences.end()) {
+      EntrySequence& seq = it->second;
+      if (e.served) {
+        sequences.erase(it);
+      } else if (seq.next < seq.order.size() &&
+                 seq.holder[static_cast<std::size_t>(seq.order[seq.next])] == a.vehicle) {
+        ++seq.next;
+        fly_in_next(e.event.id);
+      }
     }
   }
 
@@ -488,10 +643,11 @@ struct GroupSystem::Impl {
     }
     if (holding) update_held_points(claims, !outcome.assignments.empty());
     arrived_now.clear();
+    step_routes();
     // Progress: an assigned UAV that has come no closer to its slot for a while is stalled; the free UAVs
     // are then re-placed clear of its way (apply_targets).
     for (std::size_t i = 0; i < rec.size(); ++i) {
-      if (rec[i].status != VehicleStatus::assigned || !cov[i].sent) continue;
+      if (rec[i].status != VehicleStatus::assigned || !cov[i].sent || entering[i].waiting) continue;
       if (!progress.observe(i, t, (positions[i] - cov[i].sent->position).norm())) continue;
       if (!stalled[i]) ++stalls.detected;
       stalled[i] = 1;
@@ -520,6 +676,7 @@ struct GroupSystem::Impl {
             send_goal(Goal{v, to_flight(sc, slot), Goal::Kind::event, e.event.id, std::nullopt});
           }
           if (!moved.empty()) ++stalls.respaced;
+          start_entry(e, fleet);
         }
         continue;
       }
@@ -530,6 +687,7 @@ struct GroupSystem::Impl {
       e.done = true;
       e.reason = fmt::format("its UAVs could not reach their slots ({} stalls of {} s)", kStallLimit,
                              progress.config().stall_time);
+      drop_entry(e);
       handling.complete(e.event.id);
       for (int v : e.holders) release(static_cast<std::size_t>(v));
       e.holders.clear();

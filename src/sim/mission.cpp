@@ -529,6 +529,7 @@ MissionMetrics Mission::metrics() const {
   out.stalls = m.group.stalls().detected;
   out.stalls_resolved = m.group.stalls().resolved;
   out.stalls_respaced = m.group.stalls().respaced;
+  out.stalls_sequenced = m.group.stalls().sequenced;
   out.stall_rejections = m.group.stalls().rejected;
   for (std::size_t i = 0; i < m.fleet->size(); ++i) out.planning_failures += m.fleet->planning_failures(i);
   out.supervisor_holds = m.supervisor_holds;

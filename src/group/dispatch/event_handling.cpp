@@ -151,6 +151,14 @@ std::vector<Vec3> EventHandling::slots(int event) const {
   return {};
 }
 
+std::vector<int> EventHandling::holders(int event) const {
+  for (const auto& e : queue_)
+    if (e.event.id == event) return e.holder;
+  for (const auto& e : assigned_)
+    if (e.event.id == event) return e.holder;
+  return {};
+}
+
 DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
   DispatchOutcome out;
   const std::size_t n = fleet.positions.size();

@@ -98,6 +98,8 @@ class EventHandling {
   std::vector<int> queue() const;
   // The slots of a queued or dispatched event (empty if unknown).
   std::vector<Vec3> slots(int event) const;
+  // The vehicle holding each of those slots (-1: none yet), in the same order.
+  std::vector<int> holders(int event) const;
   const DispatchConfig& config() const { return config_; }
   // The slots of events being served or flown to, and the positions of UAVs out of service.
   std::vector<Vec3> claimed_slots(const FleetStatus& fleet) const;
