@@ -450,8 +450,11 @@ struct GroupSystem::Impl {
     std::uint32_t parked = 0;
     for (std::size_t k = 0; k < m; ++k)
       if (std::find(e.arrived.begin(), e.arrived.end(), holder[k]) != e.arrived.end()) parked |= 1u << k;
+    std::vector<Vec3> others = handling.claimed_slots(fleet);
+    for (const Vec3& sl : slots)
+      if (auto it = std::find(others.begin(), others.end(), sl); it != others.end()) others.erase(it);
     EntrySequence seq;
-    seq.map.emplace(space, e.event.position, slots, 3.5 * spacing, config);
+    seq.map.emplace(space, e.event.position, slots, 3.5 * spacing, config, others);
     const auto plan = dispatch::plan_entry(*seq.map, parked);
     if (!plan || plan->kept >= m) return;
     seq.order = plan->order;
@@ -546,6 +549,7 @@ struct GroupSystem::Impl {
     if (failed) {
       if (r.status == VehicleStatus::failed) return false;
       if (r.event >= 0) {
+        entering[v] = {};  // it lands: no goal for it
         drop_entry(events[static_cast<std::size_t>(r.event)]);
         EventRecord& e = events[static_cast<std::size_t>(r.event)];
         std::erase(e.holders, static_cast<int>(v));

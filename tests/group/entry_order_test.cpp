@@ -226,6 +226,21 @@ TEST(EntryOrder, EveryOrderCanBeWalkedAndNoneIsMissed) {
   EXPECT_GT(reordered + none, 5);  // the draw reaches the cases that matter
 }
 
+TEST(EntryOrder, OtherClaimsCloseTheWayLikeParkedSlots) {
+  // A pocket like the gap test's with its mouth 1 m wide and no slot of the event in it: open, until another
+  // event's claim stands in the middle of the mouth (0.45 m from either side's clearance: less than a safety
+  // distance).
+  const Grid grid(2, {0, 0, 0}, {8, 8, 0}, {32, 32, 1});
+  const std::vector<Box> boxes = {Box{{0, 4.5, 0}, {1.2, 8, 0}}, Box{{0, 0, 0}, {1.2, 3.5, 0}}};
+  const FreeSpace space(grid, boxes, 0.05);
+  const std::vector<Vec3> slots = {Vec3(0.3, 4.0, 0), Vec3(2.5, 4.0, 0)};
+  EXPECT_TRUE(EntryMap(space, Vec3(1.0, 4.0, 0), slots, 2.0, config()).reachable(0, 0));
+  const EntryMap shut(space, Vec3(1.0, 4.0, 0), slots, 2.0, config(), {Vec3(1.2, 4.0, 0)});
+  EXPECT_FALSE(shut.reachable(0, 0));
+  EXPECT_TRUE(shut.reachable(1, 0b01));
+  EXPECT_FALSE(plan_entry(shut, 0).has_value());
+}
+
 TEST(EntryOrder, ASlotShutInByWallsHasNoOrder) {
   // The square [0, 0.6]^2 in the domain's corner, closed by two boxes: its slot cannot be reached at all.
   const Grid grid(2, {0, 0, 0}, {6, 6, 0}, {24, 24, 1});

@@ -18,7 +18,7 @@ constexpr int kNeighbours[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1,
 }  // namespace
 
 EntryMap::EntryMap(const FreeSpace& space, const Vec3& centre, const std::vector<Vec3>& slots, double margin,
-                   EntryConfig config)
+                   EntryConfig config, const std::vector<Vec3>& others)
     : space_(&space), config_(config), slots_(slots) {
   assert(config_.cell > 0.0 && slots_.size() <= 32);
   double extent = 0.0;
@@ -38,7 +38,9 @@ EntryMap::EntryMap(const FreeSpace& space, const Vec3& centre, const std::vector
     for (int ix = 0; ix < nx_; ++ix) {
       const Vec3 p = point(ix, iy);
       const auto c = static_cast<std::size_t>(index(ix, iy));
-      clear_[c] = space.clear(p) ? 1 : 0;
+      bool clear = space.clear(p);
+      for (const Vec3& q : others) clear = clear && (p - q).head<2>().norm() >= config_.safety;
+      clear_[c] = clear ? 1 : 0;
       for (std::size_t k = 0; k < slots_.size(); ++k) {
         const double d = (p - slots_[k]).head<2>().norm();
         if (d < config_.safety) near_[c] |= 1u << k;

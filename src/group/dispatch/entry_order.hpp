@@ -6,7 +6,7 @@
 // past those already parked, the others holding back outside.
 //
 // Reachable is judged on a local grid about the event: a cell is open when it keeps the walls' clearance
-// (FreeSpace::clear) and the safety distance from every parked slot; a slot can be reached when an open cell
+// (FreeSpace::clear) and the safety distance from every parked slot and every other claim; a slot can be reached when an open cell
 // within `reach` of it connects to the grid's border (the outside, where the UAVs come from).
 #pragma once
 
@@ -32,8 +32,9 @@ inline constexpr int kMaxEntrySlots = 6;
 class EntryMap {
  public:
   // The grid about `centre` reaches `margin` beyond the slot farthest from it. 2-D: the slots' own z is kept.
+  // `others`: points held all along (other events' claimed slots, UAVs out of service), closed like parked slots.
   EntryMap(const FreeSpace& space, const Vec3& centre, const std::vector<Vec3>& slots, double margin,
-           EntryConfig config = {});
+           EntryConfig config = {}, const std::vector<Vec3>& others = {});
 
   int slot_count() const { return static_cast<int>(slots_.size()); }
   // True when slot j (not in `parked`, a bit mask of slots) can be reached from the border past the parked.
