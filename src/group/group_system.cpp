@@ -450,7 +450,8 @@ struct GroupSystem::Impl {
     std::uint32_t parked = 0;
     for (std::size_t k = 0; k < m; ++k)
       if (std::find(e.arrived.begin(), e.arrived.end(), holder[k]) != e.arrived.end()) parked |= 1u << k;
-    std::vector<Vec3> others = handling.claimed_slots(fleet);
+    const std::vector<Vec3> claims = handling.claimed_slots(fleet);
+    std::vector<Vec3> others = claims;
     for (const Vec3& sl : slots)
       if (auto it = std::find(others.begin(), others.end(), sl); it != others.end()) others.erase(it);
     EntrySequence seq;
@@ -471,7 +472,7 @@ struct GroupSystem::Impl {
       waiting.push_back(v);
       from.push_back(domain_position(v));
     }
-    std::vector<Vec3> keep_clear = handling.claimed_slots(fleet);
+    std::vector<Vec3> keep_clear = claims;
     for (std::size_t u = 0; u < rec.size(); ++u)
       if (rec[u].event != e.event.id && rec[u].status != VehicleStatus::failed) keep_clear.push_back(domain_position(static_cast<int>(u)));
     const auto holds = dispatch::hold_back_points(space, e.event.position, extent + 2.0 * spacing, from, keep_clear, spacing);
@@ -517,10 +518,10 @@ struct GroupSystem::Impl {
 
   // A UAV flying in moves on to its next waypoint once within a slot spacing's fifth of the one it flies to.
   void step_routes() {
+    const double near = 0.2 * std::max(sc.vehicle.separation, handling.config().slot_spacing);
     for (std::size_t v = 0; v < entering.size(); ++v) {
       Entering& en = entering[v];
       if (en.leg + 1 >= en.route.size()) continue;
-      const double near = 0.2 * std::max(sc.vehicle.separation, handling.config().slot_spacing);
       if ((domain_position(static_cast<int>(v)) - en.route[en.leg]).head<2>().norm() > near) continue;
       ++en.leg;
       send_route_goal(v);

@@ -17,6 +17,12 @@ constexpr int kNeighbours[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1,
 
 }  // namespace
 
+bool EntryMap::step_open(int ix, int iy, const int (&d)[2], std::uint32_t parked) const {
+  // A diagonal step only where both cells beside it are open: no corner is cut.
+  if (d[0] != 0 && d[1] != 0 && (!open(ix + d[0], iy, parked) || !open(ix, iy + d[1], parked))) return false;
+  return open(ix + d[0], iy + d[1], parked);
+}
+
 EntryMap::EntryMap(const FreeSpace& space, const Vec3& centre, const std::vector<Vec3>& slots, double margin,
                    EntryConfig config, const std::vector<Vec3>& others)
     : space_(&space), config_(config), slots_(slots) {
@@ -81,11 +87,8 @@ bool EntryMap::reachable(int j, std::uint32_t parked) const {
     const int c = queue.front();
     queue.pop_front();
     const int ix = c % nx_, iy = c / nx_;
-    for (const auto& d : kNeighbours) {
-      // A diagonal step only where both cells beside it are open: no corner is cut.
-      if (d[0] != 0 && d[1] != 0 && (!open(ix + d[0], iy, parked) || !open(ix, iy + d[1], parked))) continue;
-      if (push(ix + d[0], iy + d[1])) return true;
-    }
+    for (const auto& d : kNeighbours)
+      if (step_open(ix, iy, d, parked) && push(ix + d[0], iy + d[1])) return true;
   }
   return false;
 }
@@ -106,10 +109,8 @@ std::vector<int> EntryMap::distances_from(int j, std::uint32_t parked) const {
     queue.pop_front();
     const int ix = c % nx_, iy = c / nx_;
     for (const auto& d : kNeighbours) {
-      const int x = ix + d[0], y = iy + d[1];
-      if (!open(x, y, parked)) continue;
-      if (d[0] != 0 && d[1] != 0 && (!open(ix + d[0], iy, parked) || !open(ix, iy + d[1], parked))) continue;
-      const auto n = static_cast<std::size_t>(index(x, y));
+      if (!step_open(ix, iy, d, parked)) continue;
+      const auto n = static_cast<std::size_t>(index(ix + d[0], iy + d[1]));
       if (dist[n] >= 0) continue;
       dist[n] = dist[static_cast<std::size_t>(c)] + 1;
       queue.push_back(static_cast<int>(n));
@@ -159,10 +160,8 @@ std::vector<Vec3> EntryMap::route(const Vec3& from, int j, std::uint32_t parked)
     const int ix = c % nx_, iy = c / nx_;
     int next = -1;
     for (const auto& d : kNeighbours) {
-      const int x = ix + d[0], y = iy + d[1];
-      if (!open(x, y, parked)) continue;
-      if (d[0] != 0 && d[1] != 0 && (!open(ix + d[0], iy, parked) || !open(ix, iy + d[1], parked))) continue;
-      const int n = index(x, y);
+      if (!step_open(ix, iy, d, parked)) continue;
+      const int n = index(ix + d[0], iy + d[1]);
       if (dist[static_cast<std::size_t>(n)] == dist[static_cast<std::size_t>(c)] - 1) {
         next = n;
         break;

@@ -53,6 +53,8 @@ class EntryMap {
   // Breadth-first distances (in cells, 8-neighbour) from the cells within reach of slot j; -1 unreached.
   std::vector<int> distances_from(int j, std::uint32_t parked) const;
   bool leg_open(const Vec3& a, const Vec3& b, std::uint32_t parked) const;
+  // The step from (ix, iy) by d lands on an open cell without cutting a corner.
+  bool step_open(int ix, int iy, const int (&d)[2], std::uint32_t parked) const;
 
   const FreeSpace* space_;
   EntryConfig config_;

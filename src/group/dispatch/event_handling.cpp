@@ -96,11 +96,7 @@ void EventHandling::reopen(int event, int vehicle) {
 }
 
 std::vector<std::pair<int, Vec3>> EventHandling::respace(int event, double extra, const FleetStatus& fleet) {
-  Entry* entry = nullptr;
-  for (auto& e : assigned_)
-    if (e.event.id == event) entry = &e;
-  for (auto& e : queue_)
-    if (e.event.id == event) entry = &e;
+  Entry* entry = find(event);
   if (entry == nullptr || entry->slots.empty()) return {};
   std::vector<Vec3> others = claimed_slots(fleet);
   for (const Vec3& s : entry->slots)
@@ -143,20 +139,22 @@ std::vector<int> EventHandling::queue() const {
   return out;
 }
 
-std::vector<Vec3> EventHandling::slots(int event) const {
+const EventHandling::Entry* EventHandling::find(int event) const {
   for (const auto& e : queue_)
-    if (e.event.id == event) return e.slots;
+    if (e.event.id == event) return &e;
   for (const auto& e : assigned_)
-    if (e.event.id == event) return e.slots;
-  return {};
+    if (e.event.id == event) return &e;
+  return nullptr;
+}
+
+std::vector<Vec3> EventHandling::slots(int event) const {
+  const Entry* e = find(event);
+  return e ? e->slots : std::vector<Vec3>{};
 }
 
 std::vector<int> EventHandling::holders(int event) const {
-  for (const auto& e : queue_)
-    if (e.event.id == event) return e.holder;
-  for (const auto& e : assigned_)
-    if (e.event.id == event) return e.holder;
-  return {};
+  const Entry* e = find(event);
+  return e ? e->holder : std::vector<int>{};
 }
 
 DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {

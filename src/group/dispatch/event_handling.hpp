@@ -113,6 +113,9 @@ class EventHandling {
     std::vector<planning::FieldSearch> field;
   };
   void insert(Entry entry);
+  // The queued or dispatched entry of `event` (ids are unique across both), or nullptr.
+  const Entry* find(int event) const;
+  Entry* find(int event) { return const_cast<Entry*>(static_cast<const EventHandling*>(this)->find(event)); }
   // Slots where the walls' clearance holds (space_), or, where that leaves no room even with nothing
   // claimed (a narrow passage), anywhere in the free part of the domain (open_): the UAVs then stop at
   // the clearance, within arrival_radius of such a slot.
