@@ -491,6 +491,61 @@ struct GroupSystem::Impl {
     fly_in_next(e.event.id);
   }
 
+  // ---- Priority by age (docs/liveness.md) --------------------------------------------------------------
+
+  // Whether event a came before event b (first come, first served: by time, then id).
+  static bool older(const EventRecord& a, const EventRecord& b) {
+    return a.event.time < b.event.time || (a.event.time == b.event.time && a.event.id < b.event.id);
+  }
+
+  // The dispatched, unserved events other than e with a slot within reach of e's slots (as far as e's
+  // entry map looks: 3.5 slot spacings beyond its farthest slot).
+  std::vector<int> neighbours(const EventRecord& e) const {
+    const double spacing = std::max(sc.vehicle.separation, handling.config().slot_spacing);
+    double extent = 0.0;
+    for (const Vec3& sl : handling.slots(e.event.id)) extent = std::max(extent, (sl - e.event.position).head<2>().norm());
+    const double reach = extent + 3.5 * spacing;
+    std::vector<int> out;
+    for (const auto& n : events) {
+      if (n.event.id == e.event.id || n.done || n.served || n.holders.empty()) continue;
+      for (const Vec3& sl : handling.slots(n.event.id))
+        if ((sl - e.event.position).head<2>().norm() < reach) {
+          out.push_back(n.event.id);
+          break;
+        }
+    }
+    return out;
+  }
+
+  // Event w gives way to the older event `until`: its claims and UAVs are released, and it waits in the
+  // queue, keeping its place, until `until` is over; then it is placed and flown to afresh.
+  void withdraw(EventRecord& w, int until) {
+    sequences.erase(w.event.id);
+    for (const int v : w.holders) release(static_cast<std::size_t>(v));
+    w.holders.clear();
+    w.arrived.clear();
+    w.stall_reports = 0;
+    handling.withdraw(w.event.id, until);
+    ++stalls.yielded;
+  }
+
+  // At a stall report of e (from its second): of e and the unserved events whose slots crowd it, the
+  // younger give way to the older. Returns whether e itself gave way (to the oldest of them).
+  bool give_way(EventRecord& e) {
+    const auto near = neighbours(e);
+    const EventRecord* oldest = nullptr;
+    for (const int n : near) {
+      const EventRecord& o = events[static_cast<std::size_t>(n)];
+      if (older(o, e) && (oldest == nullptr || older(o, *oldest))) oldest = &o;
+    }
+    if (oldest != nullptr) {
+      withdraw(e, oldest->event.id);
+      return true;
+    }
+    for (const int n : near) withdraw(events[static_cast<std::size_t>(n)], e.event.id);
+    return false;
+  }
+
   // The UAV whose turn has come flies in, round the slots already parked.
   void fly_in_next(int event) {
     auto it = sequences.find(event);
@@ -668,6 +723,8 @@ struct GroupSystem::Impl {
       EventRecord& e = events[static_cast<std::size_t>(rec[i].event)];
       ++e.stall_reports;
       if (e.served || e.done) continue;
+      // Priority by age: where the unserved events whose slots crowd each other stall, the younger give way.
+      if (e.stall_reports >= 2 && give_way(e)) continue;
       if (e.stall_reports < kStallLimit) {
         // The second rung, from the second report on: the event's slots placed again, kRespaceStep further
         // apart each time, so that UAVs pressed together (against a wall, say) get room; its UAVs, those

@@ -114,6 +114,7 @@ struct StallCounts {
   int respaced = 0;  // times an event's slots were placed again further apart (the second rung)
   int rejected = 0;  // events given up after kStallLimit stall reports of their UAVs
   int sequenced = 0;  // times an event's UAVs were sent in one at a time (entry in order, docs/liveness.md)
+  int yielded = 0;    // times an event gave way to an older one whose slots crowd it (priority by age)
 };
 
 // How much further apart an event's slots are placed at each stall report after its first (m).

@@ -436,6 +436,7 @@ WaitModel Mission::wait_model() const {
   model.max_speed = sc.vehicle.max_speed;
   model.airframe_acceleration = control::FlightStack(config.params, config.gains).limits().max_horizontal_acceleration;
   model.follower_acceleration = config.follower.max_acceleration;
+  model.follower_speed_up = config.follower.speed_up;
   model.arrival_radius = sc.vehicle.arrival_radius;
   return model;
 }
@@ -530,6 +531,7 @@ MissionMetrics Mission::metrics() const {
   out.stalls_resolved = m.group.stalls().resolved;
   out.stalls_respaced = m.group.stalls().respaced;
   out.stalls_sequenced = m.group.stalls().sequenced;
+  out.stalls_yielded = m.group.stalls().yielded;
   out.stall_rejections = m.group.stalls().rejected;
   for (std::size_t i = 0; i < m.fleet->size(); ++i) out.planning_failures += m.fleet->planning_failures(i);
   out.supervisor_holds = m.supervisor_holds;

@@ -65,6 +65,7 @@ struct MissionMetrics {
   int stalls = 0;           // UAVs on their way to a slot that made no progress for a while
   int stalls_resolved = 0;  // of them, those that reached their slot afterwards
   int stalls_sequenced = 0;  // times a stalled event's UAVs were sent in one at a time (docs/liveness.md)
+  int stalls_yielded = 0;    // times an event gave way to an older one whose slots crowd it (docs/liveness.md)
   int stalls_respaced = 0;  // times a stalled event's slots were placed again further apart
   int stall_rejections = 0;  // events rejected because their UAVs stayed stalled (group::kStallLimit reports)
   int planning_failures = 0;  // goals no path could be planned to (the UAV then held where it was)

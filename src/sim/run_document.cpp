@@ -44,6 +44,7 @@ nlohmann::json summary_of(const Mission& mission, const WaitBreakdown& breakdown
   summary["stalls_resolved"] = metrics.stalls_resolved;
   summary["stalls_respaced"] = metrics.stalls_respaced;
   summary["stalls_sequenced"] = metrics.stalls_sequenced;
+  summary["stalls_yielded"] = metrics.stalls_yielded;
   summary["stall_rejections"] = metrics.stall_rejections;
   summary["planning_failures"] = metrics.planning_failures;
   summary["supervisor"] = {{"holds", metrics.supervisor_holds},

@@ -26,6 +26,33 @@ double rest_to_rest_time_at(double progress, double length, double speed, double
   return std::sqrt(2.0 * ramp / acceleration) + (s - ramp) / speed;
 }
 
+double rest_to_rest_time(double length, double speed, double speed_up, double brake) {
+  if (speed_up == brake) return rest_to_rest_time(length, speed, brake);
+  assert(speed > 0.0 && speed_up > 0.0 && brake > 0.0);
+  if (!(length > 0.0)) return 0.0;
+  const double up = speed * speed / (2.0 * speed_up), down = speed * speed / (2.0 * brake);
+  if (length >= up + down) return length / speed + speed / (2.0 * speed_up) + speed / (2.0 * brake);
+  // Triangular: the peak u with u^2 / (2 a') + u^2 / (2 a) = L.
+  const double peak = std::sqrt(2.0 * length * speed_up * brake / (speed_up + brake));
+  return peak / speed_up + peak / brake;
+}
+
+double rest_to_rest_time_at(double progress, double length, double speed, double speed_up, double brake) {
+  if (speed_up == brake) return rest_to_rest_time_at(progress, length, speed, brake);
+  assert(speed > 0.0 && speed_up > 0.0 && brake > 0.0);
+  if (!(length > 0.0)) return 0.0;
+  const double s = std::clamp(progress, 0.0, length);
+  double up = speed * speed / (2.0 * speed_up), down = speed * speed / (2.0 * brake);  // distances to speed up, brake
+  if (up + down > length) {
+    up = length * brake / (speed_up + brake);
+    down = length - up;
+  }
+  const double total = rest_to_rest_time(length, speed, speed_up, brake);
+  if (s <= up) return std::sqrt(2.0 * s / speed_up);
+  if (s >= length - down) return total - std::sqrt(2.0 * (length - s) / brake);
+  return std::sqrt(2.0 * up / speed_up) + (s - up) / speed;
+}
+
 double path_progress(const std::vector<Vec3>& path, const Vec3& p) {
   if (path.size() < 2) return 0.0;
   double best = std::numeric_limits<double>::infinity(), best_s = 0.0, walked = 0.0;
@@ -55,6 +82,7 @@ double polyline_length(const std::vector<Vec3>& path) {
 
 WaitParts break_down_wait(double event_time, double waiting_time, const Flight& last, const WaitModel& model) {
   const double v = model.max_speed, a_air = model.airframe_acceleration, a_fol = model.follower_acceleration;
+  const double a_up = model.follower_speed_up > 0.0 ? model.follower_speed_up : a_fol;
   assert(v > 0.0 && a_air > 0.0 && a_fol > 0.0);
   WaitParts parts;
   const double arrival = event_time + waiting_time;
@@ -69,8 +97,9 @@ WaitParts break_down_wait(double event_time, double waiting_time, const Flight& 
   // The model arrives with progress L - arrival_radius; it starts its final approach at L - approach_radius.
   const double arrive_at = std::max(0.0, length - model.arrival_radius);
   const double approach_at = std::clamp(length - model.approach_radius, 0.0, arrive_at);
-  auto model_time = [&](double s, double a) { return rest_to_rest_time_at(s, length, v, a); };
-  const double tau_air = model_time(arrive_at, a_air), tau_fol = model_time(arrive_at, a_fol);
+  auto air_time = [&](double s) { return rest_to_rest_time_at(s, length, v, a_air); };
+  auto model_time = [&](double s) { return rest_to_rest_time_at(s, length, v, a_up, a_fol); };  // the follower's
+  const double tau_air = air_time(arrive_at), tau_fol = model_time(arrive_at);
   parts.straight = straight / v;
   parts.detour = (length - straight) / v;
   parts.acceleration = tau_air - length / v;
@@ -89,7 +118,7 @@ WaitParts break_down_wait(double event_time, double waiting_time, const Flight& 
       }
     }
   }
-  parts.final_approach = (arrival - approach_start) - (tau_fol - model_time(approach_at, a_fol));
+  parts.final_approach = (arrival - approach_start) - (tau_fol - model_time(approach_at));
 
   // Before t_w: each sample interval's time beyond the model's time for the progress made in it.
   double t_prev = last.dispatched;
@@ -99,7 +128,7 @@ WaitParts break_down_wait(double event_time, double waiting_time, const Flight& 
     if (s.time > arrival) break;
     const double progress = std::min(path_progress(path, s.position), approach_at);
     if (s.time <= approach_start) {
-      const double excess = (s.time - t_prev) - (model_time(progress, a_fol) - model_time(s_prev, a_fol));
+      const double excess = (s.time - t_prev) - (model_time(progress) - model_time(s_prev));
       parts.avoidance += s.filtered * excess;
     } else {
       parts.approach_filtered += s.filtered * (s.time - t_prev);

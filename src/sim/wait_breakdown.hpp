@@ -8,8 +8,9 @@
 //              + avoidance + final_approach + remainder                      the planned path; then measured)
 //
 // The model flight: the planned path (length L; D the straight line from the UAV's position at dispatch
-// to its slot) flown from rest to rest at max_speed v with acceleration a, arriving when within
-// arrival_radius of the end. Its time tau(L; a) is split into
+// to its slot) flown from rest to rest at max_speed v, speeding up at a' and braking at a (a' = a for the
+// airframe; the follower speeds up at FollowerConfig::speed_up), arriving when within arrival_radius of
+// the end. Its time tau(L; a) is split into
 //   straight               D / v
 //   detour                 (L - D) / v
 //   acceleration           tau(L; a_airframe) - L / v   (a_airframe: the flight stack's limit, tilt-bound)
@@ -36,7 +37,8 @@ namespace ef::sim {
 struct WaitModel {
   double max_speed = 1.0;            // vehicle.max_speed (m/s)
   double airframe_acceleration = 0;  // the flight stack's horizontal limit (m/s^2)
-  double follower_acceleration = 0;  // what the path follower plans with (m/s^2)
+  double follower_acceleration = 0;  // what the path follower plans with (m/s^2): its braking
+  double follower_speed_up = 0;      // and its speeding up (0: follower_acceleration)
   double arrival_radius = 0.1;       // vehicle.arrival_radius (m)
   double approach_radius = 0.3;      // the final approach starts within this distance of the slot (m)
 };
@@ -62,6 +64,9 @@ struct WaitParts {
 // time at which that profile has covered `progress` (clamped to [0, length]).
 double rest_to_rest_time(double length, double speed, double acceleration);
 double rest_to_rest_time_at(double progress, double length, double speed, double acceleration);
+// The same, speeding up at `speed_up` and braking at `brake` (the symmetric profile where they are equal).
+double rest_to_rest_time(double length, double speed, double speed_up, double brake);
+double rest_to_rest_time_at(double progress, double length, double speed, double speed_up, double brake);
 // Progress along a polyline: arc length of the point of `path` nearest to `p` (the first such point).
 double path_progress(const std::vector<Vec3>& path, const Vec3& p);
 

@@ -76,7 +76,7 @@ MissionOutput run(const Scenario& sc, double wall_budget) {
 
 struct Totals {
   int seeds = 0, generated = 0, served = 0, unserved = 0, fcfs_pairs = 0, fcfs_inversions = 0, repeated = 0;
-  int stalls = 0, stalls_resolved = 0, stalls_respaced = 0, stalls_sequenced = 0, stall_rejections = 0;
+  int stalls = 0, stalls_resolved = 0, stalls_respaced = 0, stalls_sequenced = 0, stalls_yielded = 0, stall_rejections = 0;
   std::map<std::string, int> reasons;
   std::map<std::string, int> broken;  // invariant -> seeds
   std::vector<std::string> failures, known;
@@ -129,6 +129,7 @@ TEST(Campaign, RandomMissionsKeepEveryInvariant) {
     tot.stalls_resolved += out.metrics.stalls_resolved;
     tot.stalls_respaced += out.metrics.stalls_respaced;
     tot.stalls_sequenced += out.metrics.stalls_sequenced;
+    tot.stalls_yielded += out.metrics.stalls_yielded;
     tot.stall_rejections += out.metrics.stall_rejections;
     for (const auto& e : out.events) {
       if (e.served) {
@@ -178,8 +179,9 @@ TEST(Campaign, RandomMissionsKeepEveryInvariant) {
   report += fmt::format("  events: {} generated, {} served, {} unserved\n", tot.generated, tot.served, tot.unserved);
   for (const auto& [reason, n] : tot.reasons) report += fmt::format("    unserved, '{}': {}\n", reason, n);
   report += fmt::format("  worst waiting time: {:.2f} s ({})\n", tot.worst_wait, tot.worst_wait_at);
-  report += fmt::format("  stalls (docs/liveness.md): {} detected, {} of them resolved, {} respacings, {} entries in order, {} events given up\n",
-                        tot.stalls, tot.stalls_resolved, tot.stalls_respaced, tot.stalls_sequenced, tot.stall_rejections);
+  report += fmt::format("  stalls (docs/liveness.md): {} detected, {} of them resolved, {} respacings, {} entries in order, {} gave way by age, {} events given up\n",
+                        tot.stalls, tot.stalls_resolved, tot.stalls_respaced, tot.stalls_sequenced, tot.stalls_yielded,
+                        tot.stall_rejections);
   report += fmt::format("  closest airborne pair: {:.4f} m (seed {}, vehicles {} and {}, t = {:.2f} s)\n", tot.closest.distance,
                         tot.closest_seed, tot.closest.a, tot.closest.b, tot.closest.time);
   report += fmt::format("  first come, first served (reported only): {} of {} pairs served out of order\n", tot.fcfs_inversions,

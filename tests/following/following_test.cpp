@@ -125,6 +125,34 @@ TEST(PathFollower, SpeedLimitsFollowTheProfileAndCanBrakeInTime) {
   EXPECT_NEAR(limits[2], 1.0, 1e-12);
 }
 
+TEST(PathFollower, SpeedsUpAtSpeedUpAndBrakesAtMaxAcceleration) {
+  // A 6 m straight flown by a stand-in that is always where its set-point takes it: the set-point's speed
+  // rises by speed_up dt a tick from hover (not max_acceleration), and falls no faster than braking at
+  // max_acceleration allows before the end.
+  FollowerConfig config;
+  ASSERT_GT(config.speed_up, config.max_acceleration);
+  const std::vector<Vec3> path = {Vec3(0, 0, 1), Vec3(6, 0, 1)};
+  PathFollower follower(path, config);
+  VehicleState state;
+  state.position = path.front();
+  const double dt = 0.01;
+  double last = 0.0;
+  for (int k = 1; k < 2000 && !follower.finished(); ++k) {
+    state.time = dt * k;
+    const Setpoint sp = follower.update(state);
+    const double speed = sp.velocity.norm();
+    const double left = (path.back() - state.position).norm();
+    ASSERT_LE(speed, last + config.speed_up * dt + 1e-12) << "tick " << k;
+    if (k <= 40) {
+      EXPECT_NEAR(speed, std::min(1.0, (k - 1) * config.speed_up * dt), 1e-9) << "tick " << k;  // the first tick: dt = 0
+    }
+    ASSERT_LE(speed * speed, 2.0 * config.max_acceleration * left + 1e-9) << "tick " << k;
+    state.position += sp.velocity * dt;
+    last = speed;
+  }
+  EXPECT_TRUE(follower.finished());
+}
+
 TEST(PathFollower, SwitchesSegmentWhenTheDistanceLeftIsAtMostSwitchDistance) {
   FollowerConfig config;
   config.switch_distance = 0.1;

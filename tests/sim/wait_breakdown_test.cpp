@@ -72,6 +72,31 @@ TEST(WaitBreakdown, RestToRestMatchesTheClosedForm) {
     }
 }
 
+// Speeding up faster than braking (the path follower's profile), against the motion itself stepped in
+// time: speed = min(v, speed + a' dt, the speed from which braking at a stops at L).
+TEST(WaitBreakdown, RestToRestSpeedingUpFasterMatchesTheSteppedMotion) {
+  for (double L : {0.2, 0.9, 1.5, 4.0})
+    for (double up : {1.0, 2.0, 3.5}) {
+      const double v = 1.0, brake = 1.0, dt = 1e-6;
+      double s = 0.0, speed = 0.0, t = 0.0;
+      std::vector<std::pair<double, double>> marks;  // (progress, time) at fractions of L
+      std::vector<double> fractions{0.1, 0.37, 0.5, 0.81, 0.99};
+      std::size_t next = 0;
+      while (s < L && t < 100.0) {
+        const double cap = std::sqrt(std::max(0.0, 2.0 * brake * (L - s)));
+        speed = std::min({v, speed + up * dt, std::max(cap, brake * dt)});
+        s += speed * dt;
+        t += dt;
+        while (next < fractions.size() && s >= fractions[next] * L) marks.emplace_back(fractions[next++] * L, t);
+      }
+      EXPECT_NEAR(rest_to_rest_time(L, v, up, brake), t, 2e-3) << L << " " << up;
+      for (const auto& [at, when] : marks) EXPECT_NEAR(rest_to_rest_time_at(at, L, v, up, brake), when, 2e-3) << L << " " << up << " " << at;
+    }
+  // Equal accelerations: the symmetric profile, bit for bit.
+  EXPECT_EQ(rest_to_rest_time(2.5, 1.0, 1.0, 1.0), rest_to_rest_time(2.5, 1.0, 1.0));
+  EXPECT_EQ(rest_to_rest_time_at(0.7, 2.5, 1.0, 1.0, 1.0), rest_to_rest_time_at(0.7, 2.5, 1.0, 1.0));
+}
+
 TEST(WaitBreakdown, PathProgressIsTheArcLengthOfTheNearestPoint) {
   const std::vector<Vec3> path{Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(2, 3, 1)};
   EXPECT_NEAR(path_progress(path, Vec3(1.0, 0.2, 1)), 1.0, 1e-12);

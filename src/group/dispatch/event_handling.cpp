@@ -115,6 +115,24 @@ std::vector<std::pair<int, Vec3>> EventHandling::respace(int event, double extra
   return moved;
 }
 
+void EventHandling::withdraw(int event, int until) {
+  auto take = [&](std::vector<Entry>& from) -> std::optional<Entry> {
+    auto it = std::find_if(from.begin(), from.end(), [&](const Entry& e) { return e.event.id == event; });
+    if (it == from.end()) return std::nullopt;
+    Entry entry = std::move(*it);
+    from.erase(it);
+    return entry;
+  };
+  auto entry = take(queue_);
+  if (!entry) entry = take(assigned_);
+  if (!entry) return;
+  entry->slots.clear();
+  entry->field.clear();
+  std::fill(entry->holder.begin(), entry->holder.end(), -1);
+  entry->after = until;
+  insert(std::move(*entry));
+}
+
 void EventHandling::complete(int event) {
   auto match = [&](const Entry& e) { return e.event.id == event; };
   std::erase_if(assigned_, match);
@@ -181,6 +199,14 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       continue;
     }
     if (candidates.empty()) break;
+    if (entry.after >= 0) {
+      // Giving way to an older event (withdraw): it waits, as an event that cannot be placed yet.
+      if (find(entry.after) != nullptr) {
+        ++k;
+        continue;
+      }
+      entry.after = -1;
+    }
     const bool unclaimed = std::all_of(entry.holder.begin(), entry.holder.end(), [](int h) { return h < 0; });
     if (unclaimed) {
       // Placed against what is claimed now; an event that cannot be placed yet waits, keeping its

@@ -83,6 +83,12 @@ class EventHandling {
   // fits now (the slots then stay).
   std::vector<std::pair<int, Vec3>> respace(int event, double extra, const FleetStatus& fleet);
 
+  // A rung of the stall resolution (docs/liveness.md, "Priority by age"): the event gives way to the
+  // older event `until`: its slots and vehicles are released, and it waits in the queue at its place by
+  // its time, taking no UAVs and holding up no event behind it, until `until` is over (complete(), or
+  // rejected); then it is placed again as a new event is.
+  void withdraw(int event, int until);
+
   // The event is over (served and its service done): its slots are no longer claimed.
   void complete(int event);
 
@@ -111,6 +117,7 @@ class EventHandling {
     std::vector<int> holder;                // per slot: the vehicle on it, or -1 (open)
     // Per slot: its travel field, grown as far as the dispatch has needed (kept while queued).
     std::vector<planning::FieldSearch> field;
+    int after = -1;  // withdraw(): the event it gives way to, while that one is queued or dispatched
   };
   void insert(Entry entry);
   // The queued or dispatched entry of `event` (ids are unique across both), or nullptr.

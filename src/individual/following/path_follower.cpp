@@ -61,7 +61,7 @@ double cross_track_error(std::span<const Vec3> polyline, bool closed, const Vec3
 PathFollower::PathFollower(std::vector<Vec3> waypoints, FollowerConfig config) : config_(config) {
   for (const auto& p : waypoints) push_distinct(waypoints_, p);
   assert(!waypoints_.empty());
-  assert(config_.max_acceleration > 0.0 && config_.switch_distance >= 0.0);
+  assert(config_.max_acceleration > 0.0 && config_.speed_up > 0.0 && config_.switch_distance >= 0.0);
   const std::size_t n = waypoints_.size();
   speed_limits_.assign(n, config_.profile.max_speed);
   curvature_.assign(n, Vec3::Zero());
@@ -125,7 +125,7 @@ Setpoint PathFollower::update(const VehicleState& state) {
   sp.position = waypoints_[i] + b * b.dot(p - waypoints_[i]);
   double speed = std::min(speed_limits_[i], std::sqrt(speed_limits_[i + 1] * speed_limits_[i + 1] +
                                                       2.0 * config_.max_acceleration * std::max(rem, 0.0)));
-  speed = std::min(speed, last_speed_ + config_.max_acceleration * dt);  // from hover, gently
+  speed = std::min(speed, last_speed_ + config_.speed_up * dt);  // from hover, at speed_up
   speed = std::max(speed, 0.0);
   last_speed_ = speed;
   // "The desired velocity is defined in the tangent direction of the path": the tangent where the vehicle

@@ -22,6 +22,10 @@ struct FollowerConfig {
   // profile so that the vehicle is already slow when it reaches a sharp turn or the end of the path.
   // Well under the ~3.6 m/s^2 that a 20 degree tilt limit gives (anchors.md, firmware velocity loop).
   double max_acceleration = 1.0;
+  // Along-track acceleration when speeding up (m/s^2): from hover, or after a turn, the follower may ask for
+  // more than it brakes with, still well under the airframe's limit. Measured (docs/mission.md, "Where the
+  // waiting time goes"): 2 m/s^2 cuts the low-load wait by 0.25 s; braking stays at max_acceleration.
+  double speed_up = 2.0;
   bool curvature_feedforward = true;  // centripetal acceleration v^2/r towards the circumcentre
 };
 
