@@ -349,7 +349,7 @@ struct GroupSystem::Impl {
       const double reach = (slots.empty() ? 0.0 : (slots[0] - event.position).head<2>().norm()) +
                            2.0 * sc.vehicle.separation + options.hover_offset;
       if (!dispatch::holds_outside(event.position, slots, claims, reach) || crowded_by_uavs(event, reach)) return g;
-      const double keep = std::max(sc.vehicle.separation, handling.config().slot_spacing) + options.hover_offset;
+      const double keep = handling.config().spacing() + options.hover_offset;
       const double wall_room = space.clearance() + sc.vehicle.separation;
       const Vec3 h = dispatch::hover_point(space, event.position, slot, claims, options.hover_offset, keep, wall_room);
       if (h != slot) g.hover = to_flight(sc, h);
@@ -442,7 +442,7 @@ struct GroupSystem::Impl {
     if (space.dims() == 3 || m < 2 || m > static_cast<std::size_t>(dispatch::kMaxEntrySlots) ||
         holder.size() != m || std::find(holder.begin(), holder.end(), -1) != holder.end())
       return;
-    const double spacing = std::max(sc.vehicle.separation, handling.config().slot_spacing);
+    const double spacing = handling.config().spacing();
     dispatch::EntryConfig config;
     config.safety = spacing;
     config.reach = sc.vehicle.arrival_radius;
@@ -501,7 +501,7 @@ struct GroupSystem::Impl {
   // The dispatched, unserved events other than e with a slot within reach of e's slots (as far as e's
   // entry map looks: 3.5 slot spacings beyond its farthest slot).
   std::vector<int> neighbours(const EventRecord& e) const {
-    const double spacing = std::max(sc.vehicle.separation, handling.config().slot_spacing);
+    const double spacing = handling.config().spacing();
     double extent = 0.0;
     for (const Vec3& sl : handling.slots(e.event.id)) extent = std::max(extent, (sl - e.event.position).head<2>().norm());
     const double reach = extent + 3.5 * spacing;
@@ -573,7 +573,7 @@ struct GroupSystem::Impl {
 
   // A UAV flying in moves on to its next waypoint once within a slot spacing's fifth of the one it flies to.
   void step_routes() {
-    const double near = 0.2 * std::max(sc.vehicle.separation, handling.config().slot_spacing);
+    const double near = 0.2 * handling.config().spacing();
     for (std::size_t v = 0; v < entering.size(); ++v) {
       Entering& en = entering[v];
       if (en.leg + 1 >= en.route.size()) continue;

@@ -71,8 +71,8 @@ int fleet_threads(int requested, std::size_t vehicles) {
 LocalFleet::LocalFleet(const Scenario& sc, std::shared_ptr<const FreeSpace> space,
                        const avoidance::AvoidanceConfig& avoidance, int threads)
     : planner_(sc.grid, flight_frame(sc.domain), space),
-      filter_(avoidance, space, fleet_threads(threads, sc.vehicles.size())),
-      threads_(fleet_threads(threads, sc.vehicles.size())) {
+      threads_(fleet_threads(threads, sc.vehicles.size())),
+      filter_(avoidance, space, threads_) {
   const auto config = fleet_individual_config(sc, space);
   uavs_.reserve(sc.vehicles.size());
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i)

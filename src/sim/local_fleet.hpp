@@ -69,6 +69,7 @@ class LocalFleet final : public FleetLink {
  private:
   std::vector<individual::IndividualSystem> uavs_;
   planning::GridFlightPlanner planner_;
+  int threads_;  // fleet_threads() of the requested count: the filter's and step()'s
   avoidance::SafetyFilter filter_;
   // One period's fleet, and one step's batch of physics, kept to spare the allocations.
   std::vector<std::size_t> flying_;
@@ -87,7 +88,6 @@ class LocalFleet final : public FleetLink {
     std::vector<const vehicle::RotorVector*> commands;
   };
   void step_part(std::size_t begin, std::size_t end, Batch& batch);
-  int threads_;
   std::vector<Batch> batches_;
   LinkTimes times_;
 };

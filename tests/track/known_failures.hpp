@@ -18,14 +18,12 @@ struct KnownFailure {
 };
 
 inline const std::vector<KnownFailure>& known_failures() {
-  // The sweep N = 2..32 and the long crossing size, seeds 1-1000, keep the separation in every run
-  // (docs/avoidance.md, "Swaps for every N and random crossings"). One UAV of the 10 958 of the long size
-  // arrives 0.21 s after its 3x bound (seed 596, N = 8: uav6, 3.07x, after a detour round the crowd
-  // at the square's centre; tests/track/crossings/crossing-596-arrival.yaml). The representative scenarios
-  // of the failures fixed stay in tests/track/crossings/ as regressions.
-  static const std::vector<KnownFailure> list = {
-      {"crossing", 596, "arrival"},
-  };
+  // The sweep N = 2..32 and the long crossing size, seeds 1-1000, keep the separation in every run, and
+  // every UAV of the 10 958 of the long size arrives within its 3x bound (docs/avoidance.md, "Swaps for
+  // every N and random crossings"; the last late one, seed 596, 3.07x before the follower sped up at
+  // 2 m/s^2). The representative scenarios of the failures fixed stay in tests/track/crossings/ as
+  // regressions.
+  static const std::vector<KnownFailure> list = {};
   return list;
 }
 

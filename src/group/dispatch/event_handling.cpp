@@ -101,7 +101,7 @@ std::vector<std::pair<int, Vec3>> EventHandling::respace(int event, double extra
   std::vector<Vec3> others = claimed_slots(fleet);
   for (const Vec3& s : entry->slots)
     if (auto it = std::find(others.begin(), others.end(), s); it != others.end()) others.erase(it);
-  const double spacing = std::max(config_.separation, config_.slot_spacing) + extra;
+  const double spacing = config_.spacing() + extra;
   const double ring = std::max(config_.separation, config_.ring_spacing);
   auto slots = place_slots(space_, entry->event.position, entry->event.uavs, ring, others, spacing);
   if (slots.empty() && ring > config_.separation)
@@ -237,7 +237,7 @@ DispatchOutcome EventHandling::dispatch(const FleetStatus& fleet) {
       // ring (the ring it was placed with: wider in a faulted scenario). Until there is one, the event
       // waits; where the UAVs out of service and the event's own other slots alone leave none, it would
       // wait for ever, and is rejected (as an unclaimed event is).
-      const double spacing = std::max(config_.separation, config_.slot_spacing);
+      const double spacing = config_.spacing();
       const double ring = std::max(config_.separation, config_.ring_spacing);
       auto replace = [&](std::size_t s, const std::vector<Vec3>& claims) {
         auto moved = replace_slot(space_, entry.event.position, entry.event.uavs, config_.separation, claims, spacing,

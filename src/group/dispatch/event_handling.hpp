@@ -44,6 +44,8 @@ struct DispatchConfig {
   // avoidance's widened safety distance: its UAVs cannot hold a ring only `separation` wide (docs/soak.md).
   // Where that ring cannot be placed, the normative one is tried, so that no event waits on it.
   double ring_spacing = 0.0;
+  // What slots of different events, slots placed one by one and UAVs out of service keep between them.
+  double spacing() const { return separation > slot_spacing ? separation : slot_spacing; }
 };
 
 // What the Group System knows of the fleet at one tick: position (domain coordinates), whether the UAV
