@@ -18,6 +18,7 @@
 #include "group/coverage/optimiser.hpp"
 #include "group/dispatch/assignment.hpp"
 #include "group/dispatch/entry_order.hpp"
+#include "group/dispatch/priority_by_age.hpp"
 #include "group/dispatch/event_handling.hpp"
 #include "group/dispatch/hover_point.hpp"
 #include "group/dispatch/progress_monitor.hpp"
@@ -491,30 +492,10 @@ struct GroupSystem::Impl {
     fly_in_next(e.event.id);
   }
 
-  // ---- Priority by age (docs/liveness.md) --------------------------------------------------------------
+  // ---- Priority by age (priority_by_age.hpp; docs/liveness.md) ----------------------------------------
 
-  // Whether event a came before event b (first come, first served: by time, then id).
-  static bool older(const EventRecord& a, const EventRecord& b) {
-    return a.event.time < b.event.time || (a.event.time == b.event.time && a.event.id < b.event.id);
-  }
-
-  // The dispatched, unserved events other than e with a slot within reach of e's slots (as far as e's
-  // entry map looks: 3.5 slot spacings beyond its farthest slot).
-  std::vector<int> neighbours(const EventRecord& e) const {
-    const double spacing = handling.config().spacing();
-    double extent = 0.0;
-    for (const Vec3& sl : handling.slots(e.event.id)) extent = std::max(extent, (sl - e.event.position).head<2>().norm());
-    const double reach = extent + 3.5 * spacing;
-    std::vector<int> out;
-    for (const auto& n : events) {
-      if (n.event.id == e.event.id || n.done || n.served || n.holders.empty()) continue;
-      for (const Vec3& sl : handling.slots(n.event.id))
-        if ((sl - e.event.position).head<2>().norm() < reach) {
-          out.push_back(n.event.id);
-          break;
-        }
-    }
-    return out;
+  dispatch::EventClaims claims_of(const EventRecord& e) const {
+    return dispatch::EventClaims{e.event.id, e.event.time, e.event.position, handling.slots(e.event.id)};
   }
 
   // Event w gives way to the older event `until`: its claims and UAVs are released, and it waits in the
@@ -532,17 +513,15 @@ struct GroupSystem::Impl {
   // At a stall report of e (from its second): of e and the unserved events whose slots crowd it, the
   // younger give way to the older. Returns whether e itself gave way (to the oldest of them).
   bool give_way(EventRecord& e) {
-    const auto near = neighbours(e);
-    const EventRecord* oldest = nullptr;
-    for (const int n : near) {
-      const EventRecord& o = events[static_cast<std::size_t>(n)];
-      if (older(o, e) && (oldest == nullptr || older(o, *oldest))) oldest = &o;
-    }
-    if (oldest != nullptr) {
-      withdraw(e, oldest->event.id);
+    std::vector<dispatch::EventClaims> open;
+    for (const auto& n : events)
+      if (n.event.id != e.event.id && !n.done && !n.served && !n.holders.empty()) open.push_back(claims_of(n));
+    const auto rule = dispatch::give_way(claims_of(e), open, handling.config().spacing());
+    if (rule.self_to >= 0) {
+      withdraw(e, rule.self_to);
       return true;
     }
-    for (const int n : near) withdraw(events[static_cast<std::size_t>(n)], e.event.id);
+    for (const int n : rule.others) withdraw(events[static_cast<std::size_t>(n)], e.event.id);
     return false;
   }
 
