@@ -41,17 +41,19 @@ void BoundedDeflate::run(std::string_view text, int flush) {
   }
 }
 
-bool BoundedDeflate::add(std::string_view text) {
-  if (out_.size() + worst_case(unflushed_ + text.size()) + kTail > budget_) {
+bool BoundedDeflate::add(std::string_view text, std::string_view before) {
+  const std::size_t size = before.size() + text.size();
+  if (out_.size() + worst_case(unflushed_ + size) + kTail > budget_) {
     if (unflushed_ == 0) return false;
     // What is held back may compress well: flush it to know.
     run({}, Z_SYNC_FLUSH);
     unflushed_ = 0;
-    if (out_.size() + worst_case(text.size()) + kTail > budget_) return false;
+    if (out_.size() + worst_case(size) + kTail > budget_) return false;
   }
+  if (!before.empty()) run(before, Z_NO_FLUSH);
   run(text, Z_NO_FLUSH);
-  unflushed_ += text.size();
-  text_bytes_ += text.size();
+  unflushed_ += size;
+  text_bytes_ += size;
   return true;
 }
 

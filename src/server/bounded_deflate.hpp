@@ -16,9 +16,9 @@ class BoundedDeflate {
   BoundedDeflate(const BoundedDeflate&) = delete;
   BoundedDeflate& operator=(const BoundedDeflate&) = delete;
 
-  // Adds `text` when the stream, finished after it (and after a tail of up to 16 bytes), stays within
-  // the budget; otherwise adds nothing and says false.
-  bool add(std::string_view text);
+  // Adds `before` and `text` (a separator, say: both or neither) when the stream, finished after them (and
+  // after a tail of up to 16 bytes), stays within the budget; otherwise adds nothing and says false.
+  bool add(std::string_view text, std::string_view before = {});
   // Adds `tail` (at most 16 bytes, always taken) and ends the stream; returns it.
   std::string finish(std::string_view tail);
   std::size_t text_bytes() const { return text_bytes_; }

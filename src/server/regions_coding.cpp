@@ -119,7 +119,7 @@ std::optional<std::string> RegionsCoder::message(RegionsHeld& held, BlockCache& 
     if (held.seq[b] >= block_changed_[b]) continue;
     auto it = cache.find({b, held.seq[b]});
     if (it == cache.end()) it = cache.emplace(std::make_pair(b, held.seq[b]), block_text(b, held.seq[b])).first;
-    if (!packed.add(sent > 0 ? "," + it->second : it->second)) break;
+    if (!packed.add(it->second, sent > 0 ? "," : "")) break;
     held.seq[b] = seq_;
     ++sent;
   }

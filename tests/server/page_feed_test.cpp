@@ -397,8 +397,10 @@ TEST(PageFeed, BoundedDeflateStaysWithinItsBudget) {
       std::string piece(1 + rng() % (k % 50 == 49 ? 2 * budget : 3000), ' ');
       const bool noise = rng() % 2 == 0;
       for (auto& c : piece) c = noise ? static_cast<char>(rng()) : "0123456789,"[rng() % 3];
-      if (packed.add(piece))
-        taken += piece;
+      // Every third piece with a separator before it, taken with it or not at all.
+      const std::string_view before = k % 3 == 1 ? std::string_view(",") : std::string_view();
+      if (packed.add(piece, before))
+        taken += std::string(before) + piece;
       else
         ++refused;
     }
@@ -648,6 +650,16 @@ std::vector<std::pair<int, std::size_t>> foxglove_region_scenes(Station& station
   return out;
 }
 
+// Each scene with the regions after the first waits until the one before, spread over the ticks between
+// (0.1 s each), is within the share; `what` names the fleet in a failure.
+void expect_within_the_share(const std::vector<std::pair<int, std::size_t>>& scenes, const char* what) {
+  for (std::size_t k = 1; k < scenes.size(); ++k) {
+    const double seconds = 0.1 * (scenes[k].first - scenes[k - 1].first);
+    EXPECT_LE(static_cast<double>(scenes[k - 1].second), kFoxgloveRegionsBytesPerSecond * seconds + 1.0)
+        << what << ": scene " << k << " at tick " << scenes[k].first;
+  }
+}
+
 TEST(FoxgloveFeed, RegionsWithinTheirShareOfTheFeed) {
   {
     StationOptions options;
@@ -660,8 +672,7 @@ TEST(FoxgloveFeed, RegionsWithinTheirShareOfTheFeed) {
     // The scene with the regions is about 0.2 MB here (a tenth of a second of the share): a change
     // waits a tick at most, behind one in the tick before.
     EXPECT_GE(2 * static_cast<int>(scenes.size()), 1 + changes) << "100 UAVs: changes held back";
-    for (std::size_t k = 1; k < scenes.size(); ++k)
-      EXPECT_LE(static_cast<double>(scenes[k - 1].second), kFoxgloveRegionsBytesPerSecond * 0.1 * (scenes[k].first - scenes[k - 1].first) + 1.0);
+    expect_within_the_share(scenes, "100 UAVs");
     std::printf("[ foxglove feed ] 100 UAVs, 150 ticks: %d changes of the regions, %zu scenes with them, %zu B the first\n",
                 changes, scenes.size(), scenes.front().second);
   }
@@ -671,13 +682,7 @@ TEST(FoxgloveFeed, RegionsWithinTheirShareOfTheFeed) {
   const auto scenes = foxglove_region_scenes(station, 100, &changes);
   ASSERT_FALSE(scenes.empty());
   EXPECT_EQ(scenes.front().first, 1) << "the first scene carries the regions";
-  // Each scene with the regions after the first waits until the one before, spread over the ticks
-  // between, is within the share.
-  for (std::size_t k = 1; k < scenes.size(); ++k) {
-    const double seconds = 0.1 * (scenes[k].first - scenes[k - 1].first);
-    EXPECT_LE(static_cast<double>(scenes[k - 1].second), kFoxgloveRegionsBytesPerSecond * seconds + 1.0)
-        << "scene " << k << " at tick " << scenes[k].first;
-  }
+  expect_within_the_share(scenes, "1000 UAVs");
   EXPECT_LT(static_cast<int>(scenes.size()), 1 + changes) << "1000 UAVs: no change was held back";
   EXPECT_GE(scenes.size(), 2u) << "the regions never went out again";
   std::printf("[ foxglove feed ] 1000 UAVs, 100 ticks: %d changes of the regions, %zu scenes with them, %zu B the first\n",
