@@ -17,6 +17,7 @@
 
 #include "core/rng.hpp"
 #include "individual/control/flight_stack.hpp"
+#include "vehicle/mixer_batch.hpp"
 #include "vehicle/quadcopter.hpp"
 #include "vehicle/quadcopter_batch.hpp"
 
@@ -200,9 +201,10 @@ BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2);
 
 // Work: a fleet of 100 flight stacks (controllers and dynamics), one 1 ms step each per iteration,
 // flying a lissajous reference each from its own phase: arg 0 steps them one by one
-// (FlightStack::step), arg 1 runs the controllers one by one and the physics four at a time
-// (begin_step, step_quadcopters in AVX2 lanes as the mission does, end_step), arg 2 the same with the
-// SSE2 lanes; the same result.
+// (FlightStack::step), arg 1 runs the control loops one by one and the mixers and the physics four at a
+// time (begin_step mixing later, mix_wrenches and step_quadcopters in AVX2 lanes as the mission does,
+// end_step), arg 2 the same with the SSE2 lanes, arg 3 (the previous tree's form, the baseline of arg 1)
+// only the physics four at a time, in AVX2 lanes; the same result.
 void BM_FleetFlightStacks(benchmark::State& state) {
   const std::size_t n = 100;
   const std::vector<Setpoint> ref = lissajous(20000);
@@ -215,11 +217,19 @@ void BM_FleetFlightStacks(benchmark::State& state) {
   std::vector<vehicle::Quadcopter*> quads;
   std::vector<const vehicle::RotorVector*> commands;
   std::vector<std::size_t> stepped;
+  std::vector<const vehicle::Quadcopter*> mixing;
+  std::vector<const vehicle::Wrench*> wrenches;
+  std::vector<vehicle::MixerOutput*> mixes;
   quads.reserve(n);
   commands.reserve(n);
   stepped.reserve(n);
+  mixing.reserve(n);
+  wrenches.reserve(n);
+  mixes.reserve(n);
   const bool batched = state.range(0) != 0;
-  const vehicle::BatchLanes lanes = lanes_of(state);
+  const bool mix_later = state.range(0) == 1 || state.range(0) == 2;
+  const vehicle::BatchLanes lanes = state.range(0) == 3 ? vehicle::BatchLanes::automatic : lanes_of(state);
+  if (state.range(0) == 3) state.SetLabel("physics only");
   std::size_t t = 0;
   const long before = allocations.load();
   for (auto _ : state) {
@@ -227,12 +237,21 @@ void BM_FleetFlightStacks(benchmark::State& state) {
       quads.clear();
       commands.clear();
       stepped.clear();
+      mixing.clear();
+      wrenches.clear();
+      mixes.clear();
       for (std::size_t k = 0; k < n; ++k)
-        if (fleet[k].begin_step(ref[(t + k * 197) % ref.size()])) {
+        if (fleet[k].begin_step(ref[(t + k * 197) % ref.size()], mix_later)) {
+          if (const vehicle::Wrench* w = fleet[k].pending_wrench()) {
+            mixing.push_back(&fleet[k].quadcopter());
+            wrenches.push_back(w);
+            mixes.push_back(&fleet[k].mix_output());
+          }
           quads.push_back(&fleet[k].physics());
           commands.push_back(&fleet[k].rotor_command());
           stepped.push_back(k);
         }
+      vehicle::mix_wrenches(mixing.data(), wrenches.data(), mixes.data(), mixing.size(), lanes);
       vehicle::step_quadcopters(quads.data(), commands.data(), quads.size(), control::FlightStack::step_seconds, lanes);
       for (const std::size_t k : stepped) fleet[k].end_step();
     } else {
@@ -243,7 +262,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
   }
   report_fleet(state, n, before);
 }
-BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 }  // namespace
 

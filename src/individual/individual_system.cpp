@@ -50,7 +50,7 @@ void IndividualSystem::step(const Setpoint& setpoint) {
   stack_.end_step();
 }
 
-bool IndividualSystem::begin_step(const Setpoint& setpoint) {
+bool IndividualSystem::begin_step(const Setpoint& setpoint, bool mix_later) {
   if (external_) {  // nothing to simulate
     step(setpoint);
     return false;
@@ -61,7 +61,7 @@ bool IndividualSystem::begin_step(const Setpoint& setpoint) {
     const auto& m = sensor_->update(s.position, s.velocity);
     stack_.set_measurement(m.position, m.velocity);
   }
-  return link_up_ ? stack_.begin_step(setpoint) : stack_.begin_step_without_setpoint();
+  return link_up_ ? stack_.begin_step(setpoint, mix_later) : stack_.begin_step_without_setpoint(mix_later);
 }
 
 void IndividualSystem::observe(const Vec3& position, const Eigen::Matrix3d& attitude, double stamp, double time) {

@@ -69,7 +69,7 @@ class IndividualSystem {
   void step(const Setpoint& setpoint);
   // The same step in parts, for stepping a fleet's physics together (control/flight_stack.hpp,
   // begin_step): step() is begin_step, then (if it returned true) the flight stack's physics, then end_step.
-  bool begin_step(const Setpoint& setpoint);
+  bool begin_step(const Setpoint& setpoint, bool mix_later = false);
   void end_step() { stack_.end_step(); }
   control::FlightStack& flight_stack() { return stack_; }
 

@@ -169,26 +169,36 @@ void LocalFleet::step_period(int count, const std::vector<std::size_t>& flying, 
   });
 }
 
-// One step of the flying vehicles [begin, end): the controllers one by one, then their physics together,
-// four vehicles at a time (the same result as one by one). Vehicles that are landing ignore set-points
-// but still fly their descent.
+// One step of the flying vehicles [begin, end): the controllers one by one, then their mixers together
+// and their physics together, four vehicles at a time (the same result as one by one). Vehicles that are
+// landing ignore set-points but still fly their descent.
 void LocalFleet::step_part(std::size_t begin, std::size_t end, Batch& batch) {
   batch.vehicles.clear();
   batch.quads.clear();
   batch.commands.clear();
+  batch.mixing.clear();
+  batch.wrenches.clear();
+  batch.mixes.clear();
   for (std::size_t k = begin; k < end; ++k) {
     auto& uav = uavs_[flying_[k]];
-    if (!uav.begin_step(setpoints_[k])) continue;
+    const bool together = uav.flight_stack().physics_substeps() == 1;
+    if (!uav.begin_step(setpoints_[k], together)) continue;
     auto& stack = uav.flight_stack();
-    if (stack.physics_substeps() != 1) {
+    if (!together) {
       stack.step_physics();
       stack.end_step();
       continue;
+    }
+    if (const vehicle::Wrench* w = stack.pending_wrench()) {
+      batch.mixing.push_back(&stack.quadcopter());
+      batch.wrenches.push_back(w);
+      batch.mixes.push_back(&stack.mix_output());
     }
     batch.vehicles.push_back(flying_[k]);
     batch.quads.push_back(&stack.physics());
     batch.commands.push_back(&stack.rotor_command());
   }
+  vehicle::mix_wrenches(batch.mixing.data(), batch.wrenches.data(), batch.mixes.data(), batch.mixing.size());
   vehicle::step_quadcopters(batch.quads.data(), batch.commands.data(), batch.quads.size(),
                             control::FlightStack::step_seconds);
   for (const std::size_t v : batch.vehicles) uavs_[v].end_step();

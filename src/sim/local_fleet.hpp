@@ -18,6 +18,7 @@
 #include "individual/individual_system.hpp"
 #include "individual/planning/flight_path.hpp"
 #include "sim/fleet_link.hpp"
+#include "vehicle/mixer_batch.hpp"
 #include "vehicle/quadcopter_batch.hpp"
 
 namespace ef::sim {
@@ -86,6 +87,9 @@ class LocalFleet final : public FleetLink {
     std::vector<std::size_t> vehicles;
     std::vector<vehicle::Quadcopter*> quads;
     std::vector<const vehicle::RotorVector*> commands;
+    std::vector<const vehicle::Quadcopter*> mixing;  // the vehicles whose control loop ran, to be mixed
+    std::vector<const vehicle::Wrench*> wrenches;
+    std::vector<vehicle::MixerOutput*> mixes;
   };
   void step_part(std::size_t begin, std::size_t end, Batch& batch);
   std::vector<Batch> batches_;

@@ -44,6 +44,10 @@ class Mixer {
   MixerOutput mix(const Wrench& wrench) const;
 
   const Eigen::Matrix4d& allocation() const { return allocation_; }
+  const Eigen::Matrix4d& inverse() const { return inverse_; }
+  double thrust_coefficient() const { return thrust_coefficient_; }
+  double min_thrust() const { return min_thrust_; }  // per rotor
+  double max_thrust() const { return max_thrust_; }
 
  private:
   Eigen::Matrix4d allocation_;

@@ -21,6 +21,7 @@ void store_quaternion(QuadcopterStateVector& x, const Eigen::Quaterniond& q) {
 
 Quadcopter::Quadcopter(const QuadcopterParams& params) : params_(params), mixer_(params) {
   params_.validate();
+  model_ = model_id(params_);
   inverse_inertia_ = params_.inertia.cwiseInverse();
   inverse_mass_ = 1.0 / params_.mass;
   inverse_motor_time_constant_ = params_.motor_time_constant > 0.0 ? 1.0 / params_.motor_time_constant : 0.0;

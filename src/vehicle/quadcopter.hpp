@@ -8,6 +8,7 @@
 #include "core/messages.hpp"
 #include "core/vec.hpp"
 #include "vehicle/mixer.hpp"
+#include "vehicle/model_id.hpp"
 #include "vehicle/quadcopter_params.hpp"
 
 namespace ef::vehicle {
@@ -77,12 +78,16 @@ class Quadcopter {
 
   const QuadcopterParams& params() const { return params_; }
   const Mixer& mixer() const { return mixer_; }
+  // model_id(params()): equal for vehicles of equal parameters.
+  std::uint32_t model() const { return model_; }
   // Clamps a rotor speed command to the motor's range.
   RotorVector clamp_command(const RotorVector& rotor_speed_command) const;
 
  private:
   friend struct QuadcopterLanes;  // quadcopter_batch.cpp: reads the model's constants, writes x_
+  friend struct LaneModel;
   QuadcopterParams params_;
+  std::uint32_t model_ = 0;  // model_id(params_): copied with them
   Mixer mixer_;
   Vec3 air_ = Vec3::Zero();
   RotorVector efficiency_ = RotorVector::Ones();

@@ -5,6 +5,9 @@
 #include "vehicle/quadcopter_batch.hpp"
 
 #include <cmath>
+#include <cstdint>
+
+#include <immintrin.h>
 
 #include "core/cpu_features.hpp"
 
@@ -16,24 +19,29 @@ using V = double __attribute__((vector_size(32)));  // four lanes; SSE2 builds u
 
 }  // namespace
 
-struct QuadcopterLanes {
-  static constexpr int S = StateIndex::size;
-  V x[S];
-  V command[4];
-  V drag[3], air[3], inertia[3], inverse_inertia[3], spin[4], allocation[16];
+// The constants of four lanes' models, gathered once and kept while the lanes' models stay the same
+// (model_id.hpp): a fleet of one airframe gathers them once.
+struct LaneModel {
+  std::uint32_t id[4] = {0, 0, 0, 0};
+  bool filled = false;
+  V drag[3], inertia[3], inverse_inertia[3], spin[4], allocation[16];
   V thrust_coefficient, inverse_mass, gravity, rotor_inertia, inverse_motor_time_constant, lo, hi;
 
-  // Lane l <- vehicle q[l] (the last vehicle fills the lanes beyond `count`; their results are dropped).
-  void gather(Quadcopter* const* q, const RotorVector* const* c, int count) {
+  // Lane l models vehicle q[l] (the last vehicle fills the lanes beyond `count`).
+  static const Quadcopter& lane(Quadcopter* const* q, int count, int l) { return *q[l < count ? l : count - 1]; }
+  bool holds(Quadcopter* const* q, int count) const {
+    if (!filled) return false;
+    for (int l = 0; l < 4; ++l)
+      if (lane(q, count, l).model_ != id[l]) return false;
+    return true;
+  }
+  void gather(Quadcopter* const* q, int count) {
     for (int l = 0; l < 4; ++l) {
-      const int k = l < count ? l : count - 1;
-      const Quadcopter& quad = *q[k];
+      const Quadcopter& quad = lane(q, count, l);
       const QuadcopterParams& p = quad.params_;
-      for (int i = 0; i < S; ++i) x[i][l] = quad.x_[i];
-      for (int i = 0; i < 4; ++i) command[i][l] = (*c[k])[i];
+      id[l] = quad.model_;
       for (int i = 0; i < 3; ++i) {
         drag[i][l] = p.drag[i];
-        air[i][l] = quad.air_[i];
         inertia[i][l] = p.inertia[i];
         inverse_inertia[i][l] = quad.inverse_inertia_[i];
       }
@@ -49,14 +57,82 @@ struct QuadcopterLanes {
       lo[l] = p.min_rotor_speed;
       hi[l] = p.max_rotor_speed;
     }
+    filled = true;
+  }
+};
+
+struct QuadcopterLanes {
+  static constexpr int S = StateIndex::size;
+  V x[S];
+  V command[4];
+  V air[3];
+  const LaneModel* model = nullptr;
+
+  // Lane l <- vehicle q[l] (the last vehicle fills the lanes beyond `count`; their results are dropped).
+  void gather(Quadcopter* const* q, const RotorVector* const* c, int count) {
+    for (int l = 0; l < 4; ++l) {
+      const int k = l < count ? l : count - 1;
+      const Quadcopter& quad = *q[k];
+      for (int i = 0; i < S; ++i) x[i][l] = quad.x_[i];
+      for (int i = 0; i < 4; ++i) command[i][l] = (*c[k])[i];
+      for (int i = 0; i < 3; ++i) air[i][l] = quad.air_[i];
+    }
   }
   void scatter(Quadcopter* const* q, int count) const {
     for (int l = 0; l < count; ++l)
       for (int i = 0; i < S; ++i) q[l]->x_[i] = x[i][l];
   }
+  // The same moves in 4 x 4 blocks of AVX2 registers (no lane written alone before a whole register is
+  // read back).
+  __attribute__((target("avx2"))) void gather_avx2(Quadcopter* const* q, const RotorVector* const* c, int count) {
+    const double* row[4];
+    const double* cmd[4];
+    for (int l = 0; l < 4; ++l) {
+      const int k = l < count ? l : count - 1;
+      row[l] = q[k]->x_.data();
+      cmd[l] = c[k]->data();
+    }
+    for (int i = 0; i + 4 <= S; i += 4) transpose_avx2(row, i, x + i);
+    transpose_avx2(cmd, 0, command);
+    for (int l = 0; l < 4; ++l) {
+      const Quadcopter& quad = *q[l < count ? l : count - 1];
+      x[S - 1][l] = quad.x_[S - 1];
+      for (int i = 0; i < 3; ++i) air[i][l] = quad.air_[i];
+    }
+  }
+  __attribute__((target("avx2"))) void scatter_avx2(Quadcopter* const* q, int count) const {
+    for (int i = 0; i + 4 <= S; i += 4) {
+      const __m256d a = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i));
+      const __m256d b = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 1));
+      const __m256d c = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 2));
+      const __m256d d = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 3));
+      __m256d r[4];
+      transpose(a, b, c, d, r);
+      for (int l = 0; l < count; ++l) _mm256_storeu_pd(q[l]->x_.data() + i, r[l]);
+    }
+    for (int l = 0; l < count; ++l) q[l]->x_[S - 1] = x[S - 1][l];
+  }
+  __attribute__((target("avx2"))) static void transpose(__m256d a, __m256d b, __m256d c, __m256d d, __m256d* out) {
+    const __m256d ab_even = _mm256_unpacklo_pd(a, b);  // a0 b0 a2 b2
+    const __m256d ab_odd = _mm256_unpackhi_pd(a, b);   // a1 b1 a3 b3
+    const __m256d cd_even = _mm256_unpacklo_pd(c, d);
+    const __m256d cd_odd = _mm256_unpackhi_pd(c, d);
+    out[0] = _mm256_permute2f128_pd(ab_even, cd_even, 0x20);  // a0 b0 c0 d0
+    out[1] = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x20);    // a1 b1 c1 d1
+    out[2] = _mm256_permute2f128_pd(ab_even, cd_even, 0x31);  // a2 b2 c2 d2
+    out[3] = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x31);    // a3 b3 c3 d3
+  }
+  // out[j] lane l <- rows[l][first + j], j < 4.
+  __attribute__((target("avx2"))) static void transpose_avx2(const double* const* rows, int first, V* out) {
+    __m256d r[4];
+    transpose(_mm256_loadu_pd(rows[0] + first), _mm256_loadu_pd(rows[1] + first), _mm256_loadu_pd(rows[2] + first),
+              _mm256_loadu_pd(rows[3] + first), r);
+    for (int j = 0; j < 4; ++j) _mm256_storeu_pd(reinterpret_cast<double*>(out + j), r[j]);
+  }
 
   // Quadcopter::derivative, lane by lane.
   __attribute__((always_inline)) inline void derivative(const V* s, const V* cmd, V* dx) const {
+    const LaneModel& m = *model;
     const V qw = s[6], qx = s[7], qy = s[8], qz = s[9];
     const V inv_norm2 = 1.0 / (qw * qw + qx * qx + qy * qy + qz * qz);
     const V bz0 = 2.0 * (qx * qz + qw * qy) * inv_norm2;
@@ -64,38 +140,39 @@ struct QuadcopterLanes {
     const V bz2 = 1.0 - 2.0 * (qx * qx + qy * qy) * inv_norm2;
     // Mixer::wrench_from_speeds: A (b omega^2)
     V t[4];
-    for (int i = 0; i < 4; ++i) t[i] = thrust_coefficient * (s[13 + i] * s[13 + i]);
+    for (int i = 0; i < 4; ++i) t[i] = m.thrust_coefficient * (s[13 + i] * s[13 + i]);
     V u[4];
     for (int r = 0; r < 4; ++r) {
-      const V* a = allocation + 4 * r;
+      const V* a = m.allocation + 4 * r;
       u[r] = a[0] * t[0] + a[1] * t[1] + a[2] * t[2] + a[3] * t[3];
     }
     for (int i = 0; i < 3; ++i) dx[i] = s[3 + i];
-    dx[3] = (bz0 * u[0] - drag[0] * (s[3] - air[0])) * inverse_mass - 0.0;
-    dx[4] = (bz1 * u[0] - drag[1] * (s[4] - air[1])) * inverse_mass - 0.0;
-    dx[5] = (bz2 * u[0] - drag[2] * (s[5] - air[2])) * inverse_mass - gravity;
+    dx[3] = (bz0 * u[0] - m.drag[0] * (s[3] - air[0])) * m.inverse_mass - 0.0;
+    dx[4] = (bz1 * u[0] - m.drag[1] * (s[4] - air[1])) * m.inverse_mass - 0.0;
+    dx[5] = (bz2 * u[0] - m.drag[2] * (s[5] - air[2])) * m.inverse_mass - m.gravity;
     const V p = s[10], q = s[11], r = s[12];
     dx[6] = 0.5 * (-qx * p - qy * q - qz * r);
     dx[7] = 0.5 * (qw * p + qy * r - qz * q);
     dx[8] = 0.5 * (qw * q + qz * p - qx * r);
     dx[9] = 0.5 * (qw * r + qx * q - qy * p);
-    const V l0 = inertia[0] * p, l1 = inertia[1] * q, l2 = inertia[2] * r;
+    const V l0 = m.inertia[0] * p, l1 = m.inertia[1] * q, l2 = m.inertia[2] * r;
     // Eigen's 4-term dot in the scalar build: two 2-lane partial sums, (0 + 2) + (1 + 3).
-    const V dot = (spin[0] * s[13] + spin[2] * s[15]) + (spin[1] * s[14] + spin[3] * s[16]);
-    const V gyro = rotor_inertia * dot;
+    const V dot = (m.spin[0] * s[13] + m.spin[2] * s[15]) + (m.spin[1] * s[14] + m.spin[3] * s[16]);
+    const V gyro = m.rotor_inertia * dot;
     const V c0 = q * l2 - r * l1, c1 = r * l0 - p * l2, c2 = p * l1 - q * l0;
-    dx[10] = inverse_inertia[0] * (-c0 - gyro * q + u[1]);
-    dx[11] = inverse_inertia[1] * (-c1 - gyro * -p + u[2]);
-    dx[12] = inverse_inertia[2] * (-c2 - gyro * 0.0 + u[3]);
-    for (int i = 0; i < 4; ++i) dx[13 + i] = (cmd[i] - s[13 + i]) * inverse_motor_time_constant;
+    dx[10] = m.inverse_inertia[0] * (-c0 - gyro * q + u[1]);
+    dx[11] = m.inverse_inertia[1] * (-c1 - gyro * -p + u[2]);
+    dx[12] = m.inverse_inertia[2] * (-c2 - gyro * 0.0 + u[3]);
+    for (int i = 0; i < 4; ++i) dx[13 + i] = (cmd[i] - s[13 + i]) * m.inverse_motor_time_constant;
   }
 
   // Quadcopter::step, lane by lane (the motor lag is > 0 in every lane).
   __attribute__((always_inline)) inline void step(double dt) {
+    const LaneModel& m = *model;
     V cmd[4];
     for (int i = 0; i < 4; ++i) {
-      const V c = command[i] < lo ? lo : command[i];
-      cmd[i] = c > hi ? hi : c;
+      const V c = command[i] < m.lo ? m.lo : command[i];
+      cmd[i] = c > m.hi ? m.hi : c;
     }
     V k1[S], k2[S], k3[S], k4[S], y[S];
     derivative(x, cmd, k1);
@@ -118,11 +195,26 @@ struct QuadcopterLanes {
 
 namespace {
 
-void run_sse2(QuadcopterLanes& lanes, double dt) { lanes.step(dt); }
-__attribute__((target("avx2"))) void run_avx2(QuadcopterLanes& lanes, double dt) { lanes.step(dt); }
+void run_sse2(QuadcopterLanes& lanes, Quadcopter* const* q, const RotorVector* const* c, int count, double dt) {
+  lanes.gather(q, c, count);
+  lanes.step(dt);
+  lanes.scatter(q, count);
+}
+__attribute__((target("avx2"))) void run_avx2(QuadcopterLanes& lanes, Quadcopter* const* q,
+                                              const RotorVector* const* c, int count, double dt) {
+  lanes.gather_avx2(q, c, count);
+  lanes.step(dt);
+  lanes.scatter_avx2(q, count);
+}
 
 bool lanes_model(const Quadcopter& q) {
   return q.params().motor_time_constant > 0.0 && (q.rotor_efficiency().array() == 1.0).all();
+}
+
+// This thread's lanes' constants, from the last group whose models differed from the group before.
+LaneModel& thread_model() {
+  thread_local LaneModel model;
+  return model;
 }
 
 // Groups the vehicles the lanes model by four, and steps each group with `run`; the others by the
@@ -133,11 +225,12 @@ void step_in_lanes(Quadcopter* const* quads, const RotorVector* const* commands,
   const RotorVector* group_commands[4];
   int filled = 0;
   QuadcopterLanes lanes;
+  LaneModel& model = thread_model();
+  lanes.model = &model;
   auto flush = [&] {
     if (filled == 0) return;
-    lanes.gather(group, group_commands, filled);
-    run(lanes, dt);
-    lanes.scatter(group, filled);
+    if (!model.holds(group, filled)) model.gather(group, filled);
+    run(lanes, group, group_commands, filled, dt);
     filled = 0;
   };
   for (std::size_t k = 0; k < n; ++k) {
@@ -169,9 +262,9 @@ void step_quadcopters(Quadcopter* const* quads, const RotorVector* const* comman
                       BatchLanes lanes) {
   if (lanes == BatchLanes::automatic) lanes = has_avx2() ? BatchLanes::avx2 : BatchLanes::sse2;
   if (lanes == BatchLanes::avx2)
-    step_in_lanes(quads, commands, n, dt, [](QuadcopterLanes& l, double h) { run_avx2(l, h); });
+    step_in_lanes(quads, commands, n, dt, run_avx2);
   else
-    step_in_lanes(quads, commands, n, dt, [](QuadcopterLanes& l, double h) { run_sse2(l, h); });
+    step_in_lanes(quads, commands, n, dt, run_sse2);
 }
 
 }  // namespace ef::vehicle

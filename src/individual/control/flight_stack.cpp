@@ -110,7 +110,12 @@ void FlightStack::control_step(const Setpoint& setpoint) {
                              mix_.torque_limited);
   vehicle::Wrench u;
   u << attitude_target_.thrust, torque_;
-  mix_ = quad_.mixer().mix(u);
+  if (mix_later_) {
+    pending_wrench_ = u;
+    mix_pending_ = true;
+  } else {
+    mix_ = quad_.mixer().mix(u);
+  }
 }
 
 void FlightStack::step(const Setpoint& setpoint) {
@@ -149,12 +154,12 @@ void FlightStack::supervise(bool received) {
   }
 }
 
-bool FlightStack::begin_step(const Setpoint& setpoint) {
+bool FlightStack::begin_step(const Setpoint& setpoint, bool mix_later) {
   last_setpoint_ = setpoint;
-  return begin(setpoint, true);
+  return begin(setpoint, true, mix_later);
 }
 
-bool FlightStack::begin_step_without_setpoint() { return begin(last_setpoint_, false); }
+bool FlightStack::begin_step_without_setpoint(bool mix_later) { return begin(last_setpoint_, false, mix_later); }
 
 void FlightStack::step_physics() {
   const double h = step_seconds / physics_substeps_;
@@ -162,12 +167,14 @@ void FlightStack::step_physics() {
 }
 
 void FlightStack::advance(const Setpoint& given, bool received) {
-  if (!begin(given, received)) return;
+  if (!begin(given, received, false)) return;
   step_physics();
   end_step();
 }
 
-bool FlightStack::begin(const Setpoint& given, bool received) {
+bool FlightStack::begin(const Setpoint& given, bool received, bool mix_later) {
+  mix_later_ = mix_later;
+  mix_pending_ = false;
   supervise(received);
   const Setpoint& setpoint = holding_ && mode_ == FlightMode::flying ? hold_setpoint_ : given;
   switch (mode_) {

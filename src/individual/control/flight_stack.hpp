@@ -72,8 +72,14 @@ class FlightStack {
   // physics runs, by step_physics() or, where physics_substeps() is 1, as one RK4 step of physics()
   // by step_seconds with rotor_command(); then end_step(). begin_step + the physics + end_step is
   // exactly step().
-  bool begin_step(const Setpoint& setpoint);
-  bool begin_step_without_setpoint();
+  // With `mix_later`, begin_step leaves the mixer to the caller, so that a fleet's mixers can run together
+  // too (vehicle/mixer_batch.hpp): where the control loop ran in this step, pending_wrench() is then its
+  // request, which the caller mixes into mix_output() (as quadcopter().mixer().mix would) before the
+  // physics; where it did not, pending_wrench() is null. The same step, to the last bit.
+  bool begin_step(const Setpoint& setpoint, bool mix_later = false);
+  bool begin_step_without_setpoint(bool mix_later = false);
+  const vehicle::Wrench* pending_wrench() const { return mix_pending_ ? &pending_wrench_ : nullptr; }
+  vehicle::MixerOutput& mix_output() { return mix_; }
   void step_physics();
   void end_step();
   vehicle::Quadcopter& physics() { return quad_; }
@@ -113,7 +119,7 @@ class FlightStack {
  private:
   void control_step(const Setpoint& setpoint);
   void advance(const Setpoint& setpoint, bool received);
-  bool begin(const Setpoint& setpoint, bool received);
+  bool begin(const Setpoint& setpoint, bool received, bool mix_later);
   void supervise(bool received);
 
   ControlGains gains_;
@@ -123,6 +129,9 @@ class FlightStack {
   AttitudeController attitude_;
   AttitudeTarget attitude_target_;
   vehicle::MixerOutput mix_;
+  bool mix_later_ = false;    // this step's: the caller mixes
+  bool mix_pending_ = false;  // this step's control loop ran and left pending_wrench_ to the caller
+  vehicle::Wrench pending_wrench_ = vehicle::Wrench::Zero();
   Vec3 torque_ = Vec3::Zero();
   std::int64_t steps_ = 0;
   double time_origin_ = 0.0;
