@@ -19,7 +19,7 @@ struct PidGains {
 class PidAxis {
  public:
   PidAxis() = default;
-  explicit PidAxis(const PidGains& gains) : gains_(gains) {}
+  explicit PidAxis(const PidGains& gains) { set_gains(gains); }
 
   void reset() {
     integral_ = 0.0;
@@ -46,20 +46,21 @@ class PidAxis {
       const bool outside = gains_.integration_band > 0.0 && std::abs(error) > gains_.integration_band;
       const bool blocked = outside || (push_high && saturated_high) || (!push_high && saturated_low);
       if (!blocked) integral_ += error * dt;
-      if (gains_.integral_limit > 0.0) {
-        const double bound = gains_.integral_limit / gains_.ki;
-        integral_ = std::clamp(integral_, -bound, bound);
-      }
+      if (gains_.integral_limit > 0.0) integral_ = std::clamp(integral_, -bound_, bound_);
     }
     return gains_.kp * error + gains_.ki * integral_ + gains_.kd * derivative;
   }
 
   double integral_term() const { return gains_.ki * integral_; }
   const PidGains& gains() const { return gains_; }
-  void set_gains(const PidGains& gains) { gains_ = gains; }
+  void set_gains(const PidGains& gains) {
+    gains_ = gains;
+    bound_ = gains.ki > 0.0 ? gains.integral_limit / gains.ki : 0.0;
+  }
 
  private:
   PidGains gains_;
+  double bound_ = 0.0;  // integral_limit / ki: the bound on the integral itself, worked out once
   double integral_ = 0.0;
   double previous_measurement_ = 0.0;
   bool has_previous_ = false;
