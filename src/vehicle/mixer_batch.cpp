@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/cpu_features.hpp"
+#include "vehicle/lanes.hpp"
 
 // The lane helpers below take and return whole registers; each is inlined into the function that
 // runs the lanes (run_sse2, run_avx2), so no call passes one across the ABI the warning is about.
@@ -15,7 +16,7 @@ namespace ef::vehicle {
 
 namespace {
 
-using V = double __attribute__((vector_size(32)));          // four lanes; SSE2 builds use register pairs
+using lanes::V;
 using M = std::int64_t __attribute__((vector_size(32)));    // a lane-wise comparison's result
 
 // The mixer constants of four lanes, kept while the lanes' models (model_id.hpp) stay the same.
@@ -58,6 +59,26 @@ struct MixerLanes {
   void gather(const Wrench* const* w, int count) {
     for (int l = 0; l < 4; ++l)
       for (int i = 0; i < 4; ++i) wrench[i][l] = (*w[l < count ? l : count - 1])[i];
+  }
+  // The same moves in 4 x 4 blocks of AVX2 registers.
+  __attribute__((target("avx2"))) void gather_avx2(const Wrench* const* w, int count) {
+    const double* row[4];
+    for (int l = 0; l < 4; ++l) row[l] = w[l < count ? l : count - 1]->data();
+    lanes::rows_to_lanes(row, 0, wrench);
+  }
+  __attribute__((target("avx2"))) void scatter_avx2(MixerOutput* const* out, int count) const {
+    double* speed[4];
+    double* wrench_out[4];
+    for (int l = 0; l < count; ++l) {
+      speed[l] = out[l]->rotor_speed.data();
+      wrench_out[l] = out[l]->achieved.data();
+    }
+    lanes::lanes_to_rows(rotor_speed, speed, 0, count);
+    lanes::lanes_to_rows(achieved, wrench_out, 0, count);
+    for (int l = 0; l < count; ++l) {
+      out[l]->thrust_limited = thrust_limited[l] != 0;
+      out[l]->torque_limited = torque_limited[l] != 0;
+    }
   }
   void scatter(MixerOutput* const* out, int count) const {
     for (int l = 0; l < count; ++l) {
@@ -116,8 +137,17 @@ struct MixerLanes {
   }
 };
 
-void run_sse2(MixerLanes& lanes, const MixerModel& m) { lanes.mix(m); }
-__attribute__((target("avx2"))) void run_avx2(MixerLanes& lanes, const MixerModel& m) { lanes.mix(m); }
+void run_sse2(MixerLanes& batch, const MixerModel& m, const Wrench* const* w, MixerOutput* const* out, int count) {
+  batch.gather(w, count);
+  batch.mix(m);
+  batch.scatter(out, count);
+}
+__attribute__((target("avx2"))) void run_avx2(MixerLanes& batch, const MixerModel& m, const Wrench* const* w,
+                                              MixerOutput* const* out, int count) {
+  batch.gather_avx2(w, count);
+  batch.mix(m);
+  batch.scatter_avx2(out, count);
+}
 
 MixerModel& thread_model() {
   thread_local MixerModel model;
@@ -134,12 +164,10 @@ void mix_wrenches(const Quadcopter* const* quads, const Wrench* const* wrenches,
   for (std::size_t k = 0; k < n; k += 4) {
     const int count = static_cast<int>(n - k < 4 ? n - k : 4);
     if (!model.holds(quads + k, count)) model.gather(quads + k, count);
-    batch.gather(wrenches + k, count);
     if (lanes == BatchLanes::avx2)
-      run_avx2(batch, model);
+      run_avx2(batch, model, wrenches + k, out + k, count);
     else
-      run_sse2(batch, model);
-    batch.scatter(out + k, count);
+      run_sse2(batch, model, wrenches + k, out + k, count);
   }
 }
 

@@ -7,17 +7,12 @@
 #include <cmath>
 #include <cstdint>
 
-#include <immintrin.h>
-
 #include "core/cpu_features.hpp"
+#include "vehicle/lanes.hpp"
 
 namespace ef::vehicle {
 
-namespace {
-
-using V = double __attribute__((vector_size(32)));  // four lanes; SSE2 builds use register pairs
-
-}  // namespace
+using lanes::V;
 
 // The constants of four lanes' models, gathered once and kept while the lanes' models stay the same
 // (model_id.hpp): a fleet of one airframe gathers them once.
@@ -92,8 +87,8 @@ struct QuadcopterLanes {
       row[l] = q[k]->x_.data();
       cmd[l] = c[k]->data();
     }
-    for (int i = 0; i + 4 <= S; i += 4) transpose_avx2(row, i, x + i);
-    transpose_avx2(cmd, 0, command);
+    for (int i = 0; i + 4 <= S; i += 4) lanes::rows_to_lanes(row, i, x + i);
+    lanes::rows_to_lanes(cmd, 0, command);
     for (int l = 0; l < 4; ++l) {
       const Quadcopter& quad = *q[l < count ? l : count - 1];
       x[S - 1][l] = quad.x_[S - 1];
@@ -101,33 +96,10 @@ struct QuadcopterLanes {
     }
   }
   __attribute__((target("avx2"))) void scatter_avx2(Quadcopter* const* q, int count) const {
-    for (int i = 0; i + 4 <= S; i += 4) {
-      const __m256d a = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i));
-      const __m256d b = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 1));
-      const __m256d c = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 2));
-      const __m256d d = _mm256_loadu_pd(reinterpret_cast<const double*>(x + i + 3));
-      __m256d r[4];
-      transpose(a, b, c, d, r);
-      for (int l = 0; l < count; ++l) _mm256_storeu_pd(q[l]->x_.data() + i, r[l]);
-    }
+    double* row[4];
+    for (int l = 0; l < count; ++l) row[l] = q[l]->x_.data();
+    for (int i = 0; i + 4 <= S; i += 4) lanes::lanes_to_rows(x + i, row, i, count);
     for (int l = 0; l < count; ++l) q[l]->x_[S - 1] = x[S - 1][l];
-  }
-  __attribute__((target("avx2"))) static void transpose(__m256d a, __m256d b, __m256d c, __m256d d, __m256d* out) {
-    const __m256d ab_even = _mm256_unpacklo_pd(a, b);  // a0 b0 a2 b2
-    const __m256d ab_odd = _mm256_unpackhi_pd(a, b);   // a1 b1 a3 b3
-    const __m256d cd_even = _mm256_unpacklo_pd(c, d);
-    const __m256d cd_odd = _mm256_unpackhi_pd(c, d);
-    out[0] = _mm256_permute2f128_pd(ab_even, cd_even, 0x20);  // a0 b0 c0 d0
-    out[1] = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x20);    // a1 b1 c1 d1
-    out[2] = _mm256_permute2f128_pd(ab_even, cd_even, 0x31);  // a2 b2 c2 d2
-    out[3] = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x31);    // a3 b3 c3 d3
-  }
-  // out[j] lane l <- rows[l][first + j], j < 4.
-  __attribute__((target("avx2"))) static void transpose_avx2(const double* const* rows, int first, V* out) {
-    __m256d r[4];
-    transpose(_mm256_loadu_pd(rows[0] + first), _mm256_loadu_pd(rows[1] + first), _mm256_loadu_pd(rows[2] + first),
-              _mm256_loadu_pd(rows[3] + first), r);
-    for (int j = 0; j < 4; ++j) _mm256_storeu_pd(reinterpret_cast<double*>(out + j), r[j]);
   }
 
   // Quadcopter::derivative, lane by lane.
