@@ -4,6 +4,7 @@
 // build evaluates them), and no fused multiply-add, so that each lane rounds as the scalar model does.
 #include "vehicle/quadcopter_batch.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 
@@ -44,6 +45,7 @@ struct LaneModel {
       const Eigen::Matrix4d& a = quad.mixer_.allocation();
       for (int r = 0; r < 4; ++r)
         for (int i = 0; i < 4; ++i) allocation[4 * r + i][l] = a(r, i);
+      assert((a.row(0).array() == 1.0).all() && "the lanes take row 0 of the allocation to be all ones");
       thrust_coefficient[l] = p.thrust_coefficient;
       inverse_mass[l] = quad.inverse_mass_;
       gravity[l] = p.gravity;
@@ -113,8 +115,11 @@ struct QuadcopterLanes {
     // Mixer::wrench_from_speeds: A (b omega^2)
     V t[4];
     for (int i = 0; i < 4; ++i) t[i] = m.thrust_coefficient * (s[13 + i] * s[13 + i]);
+    // Row 0 of A is all ones (T = sum f_i, mixer.cpp), and 1.0 * t is t to the bit: its products are
+    // left out.
     V u[4];
-    for (int r = 0; r < 4; ++r) {
+    u[0] = t[0] + t[1] + t[2] + t[3];
+    for (int r = 1; r < 4; ++r) {
       const V* a = m.allocation + 4 * r;
       u[r] = a[0] * t[0] + a[1] * t[1] + a[2] * t[2] + a[3] * t[3];
     }
@@ -134,7 +139,10 @@ struct QuadcopterLanes {
     const V c0 = q * l2 - r * l1, c1 = r * l0 - p * l2, c2 = p * l1 - q * l0;
     dx[10] = m.inverse_inertia[0] * (-c0 - gyro * q + u[1]);
     dx[11] = m.inverse_inertia[1] * (-c1 - gyro * -p + u[2]);
-    dx[12] = m.inverse_inertia[2] * (-c2 - gyro * 0.0 + u[3]);
+    // The scalar model's -gyro * 0.0 (the z part of Omega x e_z) is left out: it is a zero, so it changes
+    // -c2 only where -c2 is itself a zero, and then only the zero's sign, which adding u[3] (never -0:
+    // a sum of the thrusts b omega^2 >= +0 with both signs of the yaw ratio) removes.
+    dx[12] = m.inverse_inertia[2] * (-c2 + u[3]);
     for (int i = 0; i < 4; ++i) dx[13 + i] = (cmd[i] - s[13 + i]) * m.inverse_motor_time_constant;
   }
 
