@@ -51,6 +51,8 @@ inline EulerZYX euler_zyx(const Eigen::Matrix3d& r) {
 // Wraps an angle to [-pi, pi).
 inline double wrap_angle(double a) {
   constexpr double pi = 3.14159265358979323846;
+  // Within the range fmod returns its argument, so its call is only made outside it (the same bits).
+  if (const double b = a + pi; b >= 0.0 && b < 2.0 * pi) return b - pi;
   a = std::fmod(a + pi, 2.0 * pi);
   if (a < 0) a += 2.0 * pi;
   return a - pi;

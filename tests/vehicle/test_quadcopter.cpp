@@ -1,5 +1,8 @@
 // The quadcopter model (paper III-A) against closed forms, conservation laws and brute-force geometry.
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -32,6 +35,28 @@ TEST(Rotation, ZyxIsOrthonormalWithDetOneAndMatchesComposedAxisRotations) {
     const EulerZYX e = euler_zyx(r);
     EXPECT_LT((rotation_zyx(e) - r).norm(), 1e-9);
   }
+}
+
+// wrap_angle skips fmod inside its range: against the formula with fmod always, bit for bit, for angles
+// inside, at and beyond the range's ends, and many turns away.
+TEST(Rotation, WrapAngleIsTheFmodFormulaBitForBit) {
+  constexpr double pi = 3.14159265358979323846;
+  const auto formula = [](double a) {
+    a = std::fmod(a + pi, 2.0 * pi);
+    if (a < 0) a += 2.0 * pi;
+    return a - pi;
+  };
+  std::vector<double> angles = {0.0, -0.0, pi, -pi, 2 * pi, -2 * pi, std::nextafter(pi, 0.0), std::nextafter(-pi, 0.0),
+                                std::nextafter(pi, 4.0), std::nextafter(-pi, -4.0), 1e-300, -1e-300, 1e6, -1e6};
+  Rng rng(8);
+  for (int k = 0; k < 20000; ++k) angles.push_back(rng.uniform(-4.0 * pi, 4.0 * pi));
+  int inside = 0;
+  for (const double a : angles) {
+    const double wrapped = vehicle::wrap_angle(a), expected = formula(a);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(wrapped), std::bit_cast<std::uint64_t>(expected)) << "angle " << a;
+    if (a >= -pi && a < pi) ++inside;
+  }
+  EXPECT_GT(inside, 4000);
 }
 
 TEST(Rotation, ErrataEntryRow2Column1IsCosThetaSinPsi) {
