@@ -1,5 +1,5 @@
 // The pool behind run_parts (parallel.hpp): oneTBB's, one for the process, shared by every caller.
-// oneTBB rather than OpenMP (docs/speed.md, "Threads"): on a machine whose cores other work also
+// oneTBB rather than OpenMP (docs/mission.md, "Threads"): on a machine whose cores other work also
 // wants, a TBB part that no worker takes in time is run by the caller itself, where an OpenMP team
 // waits for every one of its threads; and missions run side by side (sweep) share TBB's workers
 // instead of each starting a team.

@@ -1,6 +1,6 @@
 // The process's one pool of threads, for work that its caller cuts into parts: the coverage kernel's
 // tiles, the fleet's vehicles. The caller decides what each part computes, so a result never depends on
-// how many threads ran the parts, or in which order (docs/speed.md, "Threads").
+// how many threads ran the parts, or in which order (docs/mission.md, "Threads").
 #pragma once
 
 #include <type_traits>
