@@ -57,6 +57,13 @@ struct Event {
   int uavs = 1;
 };
 
+// First come, first served (paper II): whether the event that appeared at time_a with id_a came before
+// the one at (time_b, id_b). By time, then id.
+inline bool came_before(double time_a, int id_a, double time_b, int id_b) {
+  return time_a < time_b || (time_a == time_b && id_a < id_b);
+}
+inline bool came_before(const Event& a, const Event& b) { return came_before(a.time, a.id, b.time, b.id); }
+
 // An Individual System's report that its vehicle is at the slot of the event it was sent to (within
 // vehicle.arrival_radius of its goal): the Group System counts it towards the event's m arrivals.
 struct Arrival {

@@ -72,9 +72,7 @@ std::optional<std::string> EventHandling::submit(const Event& event, int active_
 }
 
 void EventHandling::insert(Entry entry) {
-  auto later = [&](const Entry& e) {
-    return e.event.time > entry.event.time || (e.event.time == entry.event.time && e.event.id > entry.event.id);
-  };
+  auto later = [&](const Entry& e) { return came_before(entry.event, e.event); };
   auto at = std::find_if(queue_.begin(), queue_.end(), later);
   queue_.insert(at, std::move(entry));
 }

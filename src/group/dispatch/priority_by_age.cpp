@@ -3,11 +3,11 @@
 
 #include <algorithm>
 
+#include "core/messages.hpp"
+
 namespace ef::dispatch {
 
-bool older(const EventClaims& a, const EventClaims& b) {
-  return a.time < b.time || (a.time == b.time && a.id < b.id);
-}
+bool older(const EventClaims& a, const EventClaims& b) { return came_before(a.time, a.id, b.time, b.id); }
 
 namespace {
 
