@@ -21,23 +21,11 @@ double FieldSearch::frontier() {
 bool FieldSearch::complete() { return frontier() == unreachable; }
 
 std::size_t FieldSearch::settle_next() {
-  const Grid& grid = graph_->grid();
-  if (frontier() == unreachable) return grid.size();
+  if (frontier() == unreachable) return graph_->grid().size();
   const auto [dist, cell] = open_.top();
   open_.pop();
-  settled_[cell] = 1;
+  settle_cell(*graph_, cell, dist, distance_, settled_, open_);
   ++settled_count_;
-  const Cell c = grid.coords(cell);
-  for (const GridMove& move : graph_->moves()) {
-    if (!graph_->allowed(c, move)) continue;
-    const std::size_t ti = grid.index(c[0] + move.offset[0], c[1] + move.offset[1], c[2] + move.offset[2]);
-    if (settled_[ti]) continue;
-    const double nd = dist + move.length;
-    if (nd < distance_[ti]) {
-      distance_[ti] = nd;
-      open_.emplace(nd, ti);
-    }
-  }
   return cell;
 }
 

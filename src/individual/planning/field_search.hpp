@@ -8,13 +8,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <memory>
-#include <queue>
-#include <utility>
 #include <vector>
 
 #include "core/grid_graph.hpp"
+#include "individual/planning/dijkstra_step.hpp"
 #include "individual/planning/travel_field.hpp"
 
 namespace ef::planning {
@@ -41,12 +39,11 @@ class FieldSearch {
   std::size_t settled_count() const { return settled_count_; }
 
  private:
-  using Entry = std::pair<double, std::size_t>;  // (distance, cell): ties settle by cell index
   std::shared_ptr<const GridGraph> graph_;
   std::size_t source_;
   std::vector<double> distance_;
   std::vector<std::uint8_t> settled_;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  OpenList open_;
   std::size_t settled_count_ = 0;
 };
 

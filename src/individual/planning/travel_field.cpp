@@ -4,9 +4,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <functional>
-#include <queue>
-#include <utility>
+
+#include "individual/planning/dijkstra_step.hpp"
 
 namespace ef::planning {
 
@@ -32,26 +31,13 @@ const std::vector<double>& TravelField::compute(std::size_t source) {
   std::fill(distance_.begin(), distance_.end(), unreachable);
   std::fill(settled_.begin(), settled_.end(), std::uint8_t{0});
   if (source >= grid.size() || grid.blocked(source)) return distance_;
-  using Entry = std::pair<double, std::size_t>;  // (distance, cell): ties settle by cell index
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  OpenList open;
   distance_[source] = 0.0;
   open.emplace(0.0, source);
   while (!open.empty()) {
     const auto [dist, cell] = open.top();
     open.pop();
-    if (settled_[cell]) continue;
-    settled_[cell] = 1;
-    const Cell c = grid.coords(cell);
-    for (const GridMove& move : graph_.moves()) {
-      if (!graph_.allowed(c, move)) continue;
-      const std::size_t ti = grid.index(c[0] + move.offset[0], c[1] + move.offset[1], c[2] + move.offset[2]);
-      if (settled_[ti]) continue;
-      const double nd = dist + move.length;
-      if (nd < distance_[ti]) {
-        distance_[ti] = nd;
-        open.emplace(nd, ti);
-      }
-    }
+    if (!settled_[cell]) settle_cell(graph_, cell, dist, distance_, settled_, open);
   }
   return distance_;
 }
