@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "baseline.hpp"
+
 #include "individual/avoidance/safety_filter.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "vehicle/quadcopter_params.hpp"
@@ -72,10 +74,15 @@ struct Fleet {
 
 void run(benchmark::State& state, bool avoidance) {
   Fleet fleet;
+  const ef::bench::LoopClock clock(false);
   for (auto _ : state) {
     fleet.advance(avoidance);
     benchmark::DoNotOptimize(fleet.stacks.front());
   }
+  if (avoidance)
+    ef::bench::report_vs(state, "fleet", "without", clock.per_iteration(state));
+  else
+    ef::bench::record_baseline("fleet", clock.per_iteration(state));
   state.SetItemsProcessed(state.iterations() * kFleet);
   // Sanity: the fleet is still flying (a landed or disarmed stack would make the step cheaper).
   int flying = 0;

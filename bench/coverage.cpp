@@ -5,7 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 
+#include "baseline.hpp"
 #include "core/rng.hpp"
 #include "group/coverage/coverage_cost.hpp"
 
@@ -45,15 +47,34 @@ const Instance& instance(CostKind kind = CostKind::squared) {
   return kind == CostKind::squared ? squared : travel;
 }
 
+// The baseline: every cell looks at every UAV (and sorts them), O(n cells log n).
+void BM_BruteForceIteration(benchmark::State& state) {
+  const Instance& in = instance();
+  double cost = 0.0;
+  const ef::bench::LoopClock clock(true);
+  for (auto _ : state) cost = evaluate_coverage_reference(in.problem, in.positions).cost;
+  ef::bench::record_baseline("squared", clock.per_iteration(state));
+  state.counters["cost"] = cost;
+}
+// Registered first: the kernel's baseline (time_vs_brute_force).
+BENCHMARK(BM_BruteForceIteration)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
 void BM_KernelIteration(benchmark::State& state) {
   const Instance& in = instance();
   const CoverageKernel kernel(in.problem, static_cast<int>(state.range(0)));
   double cost = 0.0;
+  const ef::bench::LoopClock clock(true);
   for (auto _ : state) {
     const auto ev = kernel.evaluate(in.positions);
     cost = ev.cost;
     benchmark::DoNotOptimize(ev.gradient.data());
   }
+  const double seconds = clock.per_iteration(state);
+  ef::bench::report_vs(state, "squared", "brute_force", seconds);
+  if (state.range(0) == 1)
+    ef::bench::record_baseline("squared_1_thread", seconds);
+  else
+    ef::bench::report_vs(state, "squared_1_thread", "1_thread", seconds);
   const double cells = static_cast<double>(in.problem.grid.size());
   const double problem_bytes = static_cast<double>(in.problem.levels()) * cells * sizeof(double);
   state.counters["bytes_per_cell"] = (static_cast<double>(kernel.working_bytes(in.positions.size())) + problem_bytes) / cells;
@@ -79,33 +100,38 @@ void BM_TravelTimeIteration(benchmark::State& state) {
   const auto method = state.range(2) != 0 ? KernelMethod::tree : KernelMethod::automatic;
   const CoverageKernel kernel(problem, static_cast<int>(state.range(1)), method);
   double cost = 0.0;
+  const ef::bench::LoopClock clock(true);
   for (auto _ : state) {
     const auto ev = kernel.evaluate(positions);
     cost = ev.cost;
     benchmark::DoNotOptimize(ev.gradient.data());
   }
+  const double seconds = clock.per_iteration(state);
+  const std::string speeds = state.range(0) != 0 ? "equal" : "unequal";
+  if (method == KernelMethod::tree) {
+    ef::bench::record_baseline("travel_tree_" + speeds, seconds);
+  } else {
+    ef::bench::report_vs(state, "travel_tree_" + speeds, "tree", seconds);
+    if (state.range(1) == 1)
+      ef::bench::record_baseline("travel_1_thread_" + speeds, seconds);
+    else
+      ef::bench::report_vs(state, "travel_1_thread_" + speeds, "1_thread", seconds);
+  }
   state.counters["cost"] = cost;
 }
 BENCHMARK(BM_TravelTimeIteration)
     ->ArgNames({"equal", "threads", "tree"})
+    ->Args({1, 1, 1})  // each baseline (the tree, then one thread) before its variants
     ->Args({1, 1, 0})
     ->Args({1, 2, 0})
-    ->Args({1, 1, 1})
+    ->Args({0, 1, 1})
     ->Args({0, 1, 0})
     ->Args({0, 2, 0})
-    ->Args({0, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
-// The baseline: every cell looks at every UAV (and sorts them), O(n cells log n).
-void BM_BruteForceIteration(benchmark::State& state) {
-  const Instance& in = instance();
-  double cost = 0.0;
-  for (auto _ : state) cost = evaluate_coverage_reference(in.problem, in.positions).cost;
-  state.counters["cost"] = cost;
-}
-BENCHMARK(BM_BruteForceIteration)->Unit(benchmark::kMillisecond)->Iterations(2);
+
 
 }  // namespace
 

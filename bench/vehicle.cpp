@@ -15,6 +15,7 @@
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 
+#include "baseline.hpp"
 #include "core/rng.hpp"
 #include "individual/control/flight_stack.hpp"
 #include "vehicle/mixer_batch.hpp"
@@ -88,6 +89,7 @@ void BM_DynamicsFixedRK4(benchmark::State& state) {
   const vehicle::QuadcopterStateVector start = quad.state_vector();
   int k = 0;
   const long before = allocations.load();
+  const ef::bench::LoopClock clock(false);
   for (auto _ : state) {
     quad.step(command, 1e-3);
     if (++k == 20000) {
@@ -99,8 +101,8 @@ void BM_DynamicsFixedRK4(benchmark::State& state) {
   state.counters["allocs_per_step"] =
       static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
+  ef::bench::report_vs(state, "rk4", "generic", clock.per_iteration(state));
 }
-BENCHMARK(BM_DynamicsFixedRK4);
 
 // Baseline: the same derivative, integrated by a generic RK4 over Eigen::VectorXd via std::function.
 Eigen::VectorXd rk4_generic(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
@@ -124,6 +126,7 @@ void BM_DynamicsGenericVectorXdRK4(benchmark::State& state) {
   Eigen::VectorXd x = start;
   int k = 0;
   const long before = allocations.load();
+  const ef::bench::LoopClock clock(false);
   for (auto _ : state) {
     x = rk4_generic(f, x, 1e-3);
     x.segment<4>(vehicle::StateIndex::quaternion).normalize();
@@ -136,8 +139,10 @@ void BM_DynamicsGenericVectorXdRK4(benchmark::State& state) {
   state.counters["allocs_per_step"] =
       static_cast<double>(allocations.load() - before) / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
+  ef::bench::record_baseline("rk4", clock.per_iteration(state));
 }
 BENCHMARK(BM_DynamicsGenericVectorXdRK4);
+BENCHMARK(BM_DynamicsFixedRK4);  // after its baseline (time_vs_generic)
 
 // The fleet benchmarks' counters: allocations and seconds per vehicle step (printed with its SI prefix:
 // 45n = 45 ns), n vehicles stepped per iteration since the allocation count `before`.
@@ -184,6 +189,7 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
   const vehicle::BatchLanes lanes = lanes_of(state);
   int steps = 0;
   const long before = allocations.load();
+  const ef::bench::LoopClock clock(false);
   for (auto _ : state) {
     if (batched)
       vehicle::step_quadcopters(quads.data(), command_ptrs.data(), n, 1e-3, lanes);
@@ -195,7 +201,11 @@ void BM_FleetDynamicsRK4(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(fleet.data());
   }
-  report_fleet(state, n, before);
+  report_fleet(state, n, before);  // before the ratios: they allocate their keys
+  if (batched)
+    ef::bench::report_vs(state, "fleet_rk4", "one_by_one", clock.per_iteration(state));
+  else
+    ef::bench::record_baseline("fleet_rk4", clock.per_iteration(state));
 }
 BENCHMARK(BM_FleetDynamicsRK4)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2);
 
@@ -232,6 +242,7 @@ void BM_FleetFlightStacks(benchmark::State& state) {
   if (state.range(0) == 3) state.SetLabel("physics only");
   std::size_t t = 0;
   const long before = allocations.load();
+  const ef::bench::LoopClock clock(false);
   for (auto _ : state) {
     if (batched) {
       quads.clear();
@@ -260,9 +271,20 @@ void BM_FleetFlightStacks(benchmark::State& state) {
     if (++t == ref.size()) t = 0;
     benchmark::DoNotOptimize(fleet.data());
   }
-  report_fleet(state, n, before);
+  const double seconds = clock.per_iteration(state);
+  report_fleet(state, n, before);  // before the ratios: they allocate their keys
+  if (state.range(0) == 0) {
+    ef::bench::record_baseline("stacks", seconds);
+  } else {
+    ef::bench::report_vs(state, "stacks", "one_by_one", seconds);
+    if (state.range(0) == 3)
+      ef::bench::record_baseline("stacks_physics_only", seconds);
+    else
+      ef::bench::report_vs(state, "stacks_physics_only", "physics_only", seconds);
+  }
 }
-BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(1)->Arg(2)->Arg(3);
+// The baselines (0, 3) first.
+BENCHMARK(BM_FleetFlightStacks)->ArgName("batched")->Arg(0)->Arg(3)->Arg(1)->Arg(2);
 
 }  // namespace
 
