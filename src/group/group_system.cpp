@@ -181,6 +181,7 @@ struct GroupSystem::Impl {
     std::vector<Vec3> starts;
     for (const auto& v : sc.vehicles) starts.push_back(to_domain(sc, v.start));
     coverage::OptimiserOptions opt;
+    opt.threads = options.threads;
     opt.max_iterations = rec.size() <= 20 ? 300 : 100;
     opt.starts = rec.size() <= 12 ? 4 : 1;
     opt.seed = sc.seed;
@@ -251,6 +252,7 @@ struct GroupSystem::Impl {
     const auto t0 = Clock::now();
     const auto problem = problem_for(descent_vehicles);
     coverage::OptimiserOptions opt;
+    opt.threads = options.threads;
     opt.max_iterations = kDescentBatch;
     opt.starts = 1;
     opt.tolerance = 1e-4;

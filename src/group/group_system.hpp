@@ -49,6 +49,9 @@ struct GroupOptions {
   // How far outside its slot, within vehicle.arrival_radius, a UAV on an event holds (dispatch/hover_point.hpp;
   // 0: on the slot). The mission passes 0.7 of the arrival radius.
   double hover_offset = 0.0;
+  // Threads of the coverage kernel (the first coverage, the bound, re-coverage): the positions do not
+  // depend on it (the kernel adds its tiles' sums in tile order, docs/coverage.md).
+  int threads = 1;
 };
 
 // One event as the Group System keeps it.

@@ -63,6 +63,7 @@ group::GroupOptions group_options(const Scenario& sc, const MissionOptions& opti
   // With faults the filter keeps the vehicles farther apart than the normative ring allows them to sit.
   if (fault_margin(sc) > 0.0) g.ring_spacing = avoid.safety_distance();
   g.hover_offset = kHoverShare * sc.vehicle.arrival_radius;
+  g.threads = fleet_threads(options.threads, sc.vehicles.size());  // as many as step the fleet
   return g;
 }
 
