@@ -95,9 +95,10 @@ struct MixerLanes {
   __attribute__((always_inline)) inline void mix(const MixerModel& m) {
     // std::max and std::min, lane by lane (Eigen's pmax and pmin, and so its maxCoeff, cwiseMax and
     // .max(0.0), return these; they differ from a plain maximum only in which zero of two they keep).
-    const auto maximum = [](auto a, auto b) { return a < b ? b : a; };
-    const auto minimum = [](auto a, auto b) { return b < a ? b : a; };
-    const auto abs = [](auto v) { return v < 0.0 ? -v : v; };
+    // Inlined even without optimisation, so that no call passes a register across targets' ABIs.
+    const auto maximum = [](auto a, auto b) __attribute__((always_inline)) { return a < b ? b : a; };
+    const auto minimum = [](auto a, auto b) __attribute__((always_inline)) { return b < a ? b : a; };
+    const auto abs = [](auto v) __attribute__((always_inline)) { return v < 0.0 ? -v : v; };
     V f[4];
     for (int r = 0; r < 4; ++r) {
       const V* a = m.inverse + 4 * r;
