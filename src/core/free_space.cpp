@@ -12,7 +12,11 @@ constexpr double kTolerance = 1e-9;  // m
 }  // namespace
 
 FreeSpace::FreeSpace(const Grid& grid, const std::vector<Box>& obstacles, double clearance)
-    : dims_(grid.dims()), grid_(grid), obstacles_(obstacles), clearance_(std::max(0.0, clearance)) {
+    : dims_(grid.dims()),
+      grid_(grid),
+      any_blocked_(grid.free_count() < grid.size()),
+      obstacles_(obstacles),
+      clearance_(std::max(0.0, clearance)) {
   for (int d = 0; d < dims_; ++d) clearance_ = std::min(clearance_, 0.4 * grid.cell_size(d));
   const auto& n = grid.cells();
   const auto& lo = grid.lo();
@@ -143,6 +147,7 @@ bool FreeSpace::in_solid(const Vec3& p) const {
   if (!bounded()) return false;
   for (const Box& b : obstacles_)
     if (b.contains(p, dims_)) return true;
+  if (!any_blocked_) return false;  // what the cell lookup below would find for every point
   Vec3 q = Vec3::Zero();
   for (int d = 0; d < dims_; ++d) q[d] = p[d];
   const auto c = grid_.cell_of(q);

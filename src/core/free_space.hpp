@@ -69,6 +69,7 @@ class FreeSpace {
 
   int dims_ = 0;
   Grid grid_;
+  bool any_blocked_ = false;  // some cell of grid_ is blocked (else in_solid looks at the boxes alone)
   std::vector<Box> obstacles_;
   double clearance_ = 0.0;
   std::vector<Face> faces_;
